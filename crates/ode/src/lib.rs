@@ -1,0 +1,22 @@
+//! Adaptive integrators for `M(t, x) x' = f(t, x)`.
+#![forbid(unsafe_code)]
+
+mod control;
+mod dop853;
+mod dopri5;
+mod driver;
+mod error;
+mod events;
+mod linalg;
+mod options;
+mod radau5;
+mod rodas;
+mod solution;
+mod stepper;
+mod system;
+
+pub use driver::{Solver, solve};
+pub use error::{Error, Failure};
+pub use options::{Direction, Event, EventFunction, Method, Options, Tolerance};
+pub use solution::{EventRecord, Solution, Stats, Status};
+pub use system::{FnSystem, MassKind, System};

@@ -1,0 +1,262 @@
+//! Integration options: method, tolerances, output, stops and events.
+
+use std::fmt;
+use std::sync::Arc;
+
+/// Integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Dormand–Prince 5(4) with 4th-order dense output (Hairer's DOPRI5). Non-stiff.
+    #[default]
+    Dopri5,
+    /// Dormand–Prince 8(5,3) with 7th-order dense output (Hairer's DOP853). Non-stiff.
+    Dop853,
+    /// Radau IIA, order 5, 3 stages (Hairer's RADAU5). Stiff, DAEs of index 1.
+    Radau5,
+    /// Rosenbrock method Rodas5P (Steinebach 2023), order 5(4). Stiff, DAEs of index 1.
+    Rodas5P,
+}
+
+impl Method {
+    /// Whether the method uses a Jacobian (and supports non-identity mass matrices).
+    pub fn is_implicit(self) -> bool {
+        matches!(self, Method::Radau5 | Method::Rodas5P)
+    }
+}
+
+/// A tolerance, either one value for all components or one per component.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Tolerance {
+    /// The same value for every component.
+    Scalar(f64),
+    /// One value per component (length must equal the system dimension).
+    PerComponent(Vec<f64>),
+}
+
+impl From<f64> for Tolerance {
+    fn from(v: f64) -> Self {
+        Tolerance::Scalar(v)
+    }
+}
+
+impl From<Vec<f64>> for Tolerance {
+    fn from(v: Vec<f64>) -> Self {
+        Tolerance::PerComponent(v)
+    }
+}
+
+impl From<&[f64]> for Tolerance {
+    fn from(v: &[f64]) -> Self {
+        Tolerance::PerComponent(v.to_vec())
+    }
+}
+
+impl Tolerance {
+    /// Expand into `out` (length `n`); `Err` with a message if lengths differ
+    /// or a value is negative or not finite.
+    pub(crate) fn expand(&self, name: &str, out: &mut [f64]) -> Result<(), String> {
+        match self {
+            Tolerance::Scalar(v) => out.fill(*v),
+            Tolerance::PerComponent(v) => {
+                if v.len() != out.len() {
+                    return Err(format!(
+                        "{name} has {} components, system has {}",
+                        v.len(),
+                        out.len()
+                    ));
+                }
+                out.copy_from_slice(v);
+            }
+        }
+        if out.iter().any(|v| !v.is_finite() || *v < 0.0) {
+            return Err(format!("{name} must be finite and non-negative"));
+        }
+        Ok(())
+    }
+}
+
+/// Which sign changes of an event function count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Direction {
+    /// `g` going from negative to non-negative.
+    Rising,
+    /// `g` going from positive to non-positive.
+    Falling,
+    /// Either.
+    #[default]
+    Both,
+}
+
+/// A root function `g(t, x)` whose zeros are events.
+///
+/// Implemented for every `Fn(f64, &[f64]) -> f64 + Send + Sync` closure.
+pub trait EventFunction: Send + Sync {
+    /// Value of the root function at `(t, x)`.
+    fn value(&self, t: f64, x: &[f64]) -> f64;
+}
+
+impl<F: Fn(f64, &[f64]) -> f64 + Send + Sync> EventFunction for F {
+    fn value(&self, t: f64, x: &[f64]) -> f64 {
+        self(t, x)
+    }
+}
+
+/// An event: a root function, the crossing direction that counts, and
+/// whether it ends the integration.
+///
+/// Roots are located on the dense output of each accepted step (Illinois
+/// method, to a few ulps of `t`); a root function that changes sign twice
+/// within one step is not seen.
+#[derive(Clone)]
+pub struct Event {
+    /// The root function.
+    pub function: Arc<dyn EventFunction>,
+    /// Which crossings count.
+    pub direction: Direction,
+    /// Stop the integration at the first counted crossing.
+    pub terminal: bool,
+}
+
+impl fmt::Debug for Event {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Event")
+            .field("direction", &self.direction)
+            .field("terminal", &self.terminal)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Event {
+    /// A non-terminal event counting crossings in both directions.
+    pub fn new(function: impl EventFunction + 'static) -> Self {
+        Self {
+            function: Arc::new(function),
+            direction: Direction::Both,
+            terminal: false,
+        }
+    }
+
+    /// Set the direction.
+    pub fn direction(mut self, direction: Direction) -> Self {
+        self.direction = direction;
+        self
+    }
+
+    /// Set whether the event is terminal.
+    pub fn terminal(mut self, terminal: bool) -> Self {
+        self.terminal = terminal;
+        self
+    }
+}
+
+/// Options of one integration. Build with [`Options::new`] and the setters,
+/// or set the public fields.
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Integration method.
+    pub method: Method,
+    /// Relative tolerance (default `1e-6`).
+    pub rtol: Tolerance,
+    /// Absolute tolerance (default `1e-9`).
+    pub atol: Tolerance,
+    /// Initial step size; `None` lets the method choose (Hairer's `hinit`
+    /// for identity mass matrices, `1e-6` otherwise). Used again at every
+    /// segment start.
+    pub h0: Option<f64>,
+    /// Largest step size (default: unlimited).
+    pub h_max: f64,
+    /// Maximum number of step attempts, accepted plus rejected, over the
+    /// whole integration (default `100_000`).
+    pub max_steps: usize,
+    /// Output times (sorted, within `[t0, t1]`). Computed by dense output,
+    /// never by shortening steps. When `None`, every accepted step is output.
+    pub t_eval: Option<Vec<f64>>,
+    /// Also output every accepted step when `t_eval` is given (merged in
+    /// time order).
+    pub every_step: bool,
+    /// Times strictly inside `(t0, t1)` at which the solver stops exactly and
+    /// restarts (fresh first stage, initial step and Jacobian). They split
+    /// the span into segments, announced by [`crate::System::enter_segment`].
+    /// Need not be sorted; values outside `(t0, t1)` are ignored.
+    pub tstops: Vec<f64>,
+    /// Event (root) functions; reported with their index in this vector.
+    pub events: Vec<Event>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self::new(Method::default())
+    }
+}
+
+impl Options {
+    /// Defaults for `method`: `rtol = 1e-6`, `atol = 1e-9`, output at every step.
+    pub fn new(method: Method) -> Self {
+        Self {
+            method,
+            rtol: Tolerance::Scalar(1e-6),
+            atol: Tolerance::Scalar(1e-9),
+            h0: None,
+            h_max: f64::INFINITY,
+            max_steps: 100_000,
+            t_eval: None,
+            every_step: false,
+            tstops: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    /// Set the relative tolerance.
+    pub fn rtol(mut self, rtol: impl Into<Tolerance>) -> Self {
+        self.rtol = rtol.into();
+        self
+    }
+
+    /// Set the absolute tolerance.
+    pub fn atol(mut self, atol: impl Into<Tolerance>) -> Self {
+        self.atol = atol.into();
+        self
+    }
+
+    /// Set the initial step size.
+    pub fn h0(mut self, h0: f64) -> Self {
+        self.h0 = Some(h0);
+        self
+    }
+
+    /// Set the largest step size.
+    pub fn h_max(mut self, h_max: f64) -> Self {
+        self.h_max = h_max;
+        self
+    }
+
+    /// Set the step-attempt limit.
+    pub fn max_steps(mut self, max_steps: usize) -> Self {
+        self.max_steps = max_steps;
+        self
+    }
+
+    /// Output at these times (by dense output).
+    pub fn t_eval(mut self, t_eval: Vec<f64>) -> Self {
+        self.t_eval = Some(t_eval);
+        self
+    }
+
+    /// Also record every accepted step when `t_eval` is set.
+    pub fn every_step(mut self, every_step: bool) -> Self {
+        self.every_step = every_step;
+        self
+    }
+
+    /// Set the stop times.
+    pub fn tstops(mut self, tstops: Vec<f64>) -> Self {
+        self.tstops = tstops;
+        self
+    }
+
+    /// Add an event.
+    pub fn event(mut self, event: Event) -> Self {
+        self.events.push(event);
+        self
+    }
+}

@@ -1,0 +1,170 @@
+//! The contract between the driver and the integration methods, and the
+//! per-solve context (tolerances, limits, counters) the methods share.
+
+use crate::error::Error;
+use crate::solution::Stats;
+use crate::system::System;
+
+/// Per-solve settings and counters handed to a method.
+pub(crate) struct Ctx<'a> {
+    /// Relative tolerance per component.
+    pub(crate) rtol: &'a [f64],
+    /// Absolute tolerance per component.
+    pub(crate) atol: &'a [f64],
+    /// User initial step (used at every segment start).
+    pub(crate) h0: Option<f64>,
+    /// Largest step.
+    pub(crate) h_max: f64,
+    /// Step-attempt limit and count.
+    pub(crate) max_steps: usize,
+    pub(crate) nsteps: usize,
+    /// Work counters.
+    pub(crate) stats: Stats,
+    /// Whether dense output is needed (t_eval or events); DOP853 then
+    /// evaluates its three extra stages.
+    pub(crate) need_dense: bool,
+}
+
+impl Ctx<'_> {
+    /// Evaluate `dx = f(t, x)`, counting it and checking finiteness.
+    pub(crate) fn rhs<S: System + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), Error> {
+        self.stats.nfev += 1;
+        sys.rhs(t, x, dx);
+        match dx.iter().position(|v| !v.is_finite()) {
+            Some(component) => Err(Error::NonFiniteDerivative { component, t }),
+            None => Ok(()),
+        }
+    }
+
+    /// Count one step attempt at last accepted time `t`.
+    pub(crate) fn count_step(&mut self, t: f64) -> Result<(), Error> {
+        self.nsteps += 1;
+        if self.nsteps > self.max_steps {
+            return Err(Error::TooManySteps {
+                t,
+                max_steps: self.max_steps,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Error of a step-size underflow at `t` trying `h` (Hairer's test
+/// `0.1|h| <= |t| eps`), or `None` if `h` is fine.
+pub(crate) fn step_too_small(t: f64, h: f64) -> Option<Error> {
+    if 0.1 * h.abs() <= t.abs() * f64::EPSILON || h.abs() < 1e-300 || !h.is_finite() {
+        Some(Error::StepSizeTooSmall { t, h })
+    } else {
+        None
+    }
+}
+
+/// Clamp a proposed step `h` from `t` so that the step never passes
+/// `t_end`; returns `(h, last)` where `last` means the step lands on `t_end`
+/// (the new time must then be set to `t_end` exactly).
+pub(crate) fn clamp_step(t: f64, h: f64, h_max: f64, t_end: f64) -> (f64, bool) {
+    let h = h.min(h_max);
+    if t + 1.01 * h >= t_end {
+        (t_end - t, true)
+    } else {
+        (h, false)
+    }
+}
+
+/// Hairer's RMS error norm `sqrt(1/n sum (e_i / sk_i)^2)` with
+/// `sk_i = atol_i + rtol_i max(|x0_i|, |x1_i|)`.
+pub(crate) fn error_norm(e: &[f64], x0: &[f64], x1: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
+    let n = e.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        let sk = atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs());
+        let r = e[i] / sk;
+        s += r * r;
+    }
+    (s / n.max(1) as f64).sqrt()
+}
+
+/// Hairer's initial step selection (`HINIT` of DOPRI5/DOP853) for a method
+/// of order `order`. `f0 = f(t, x)`; `x1`, `f1` are scratch.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hinit<S: System + ?Sized>(
+    ctx: &mut Ctx<'_>,
+    sys: &mut S,
+    t: f64,
+    x: &[f64],
+    f0: &[f64],
+    order: i32,
+    span: f64,
+    x1: &mut [f64],
+    f1: &mut [f64],
+) -> Result<f64, Error> {
+    let n = x.len();
+    let hmax = ctx.h_max.min(span);
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..n {
+        let sk = ctx.atol[i] + ctx.rtol[i] * x[i].abs();
+        dnf += (f0[i] / sk).powi(2);
+        dny += (x[i] / sk).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(hmax);
+    for i in 0..n {
+        x1[i] = x[i] + h * f0[i];
+    }
+    ctx.rhs(sys, t + h, x1, f1)?;
+    let mut der2 = 0.0;
+    for i in 0..n {
+        let sk = ctx.atol[i] + ctx.rtol[i] * x[i].abs();
+        der2 += ((f1[i] - f0[i]) / sk).powi(2);
+    }
+    der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h.abs() * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / f64::from(order))
+    };
+    Ok((100.0 * h.abs()).min(h1).min(hmax))
+}
+
+/// An integration method driven step by step.
+pub(crate) trait Stepper {
+    /// Start (or restart) at `(t, x)`, integrating towards `t_end`: fresh
+    /// first stage, initial step, Jacobian.
+    fn begin<S: System + ?Sized>(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        sys: &mut S,
+        t: f64,
+        x: &[f64],
+        t_end: f64,
+    ) -> Result<(), Error>;
+
+    /// Take one accepted step (retrying internally after rejections),
+    /// never passing `t_end` and landing exactly on it for the last step.
+    fn step<S: System + ?Sized>(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        sys: &mut S,
+        t_end: f64,
+    ) -> Result<(), Error>;
+
+    /// Current (last accepted) time.
+    fn t(&self) -> f64;
+    /// Current state.
+    fn x(&self) -> &[f64];
+    /// Start of the last accepted step.
+    fn t_old(&self) -> f64;
+    /// Dense output of the last accepted step at `t` in `[t_old, t]`.
+    fn interpolate(&self, t: f64, out: &mut [f64]);
+}

@@ -1,0 +1,378 @@
+//! Constructors that put every new node in canonical form before interning it.
+//!
+//! The forms are cheap and always valid where the expression is defined: sums and products are
+//! flattened and sorted by id with numeric constants folded exactly; like terms (`2x + 3x → 5x`) and
+//! powers of a common base (`x·x → x²`) are collected; identities `x+0`, `x·1`, `x·0`, `x⁰`, `x¹`,
+//! `−(−x)`, `(xᵃ)ⁿ → xᵃⁿ` and `(xy)ⁿ → xⁿyⁿ` (integer `n`) are applied. Nothing expensive (no
+//! trigonometric simplification, no expansion): sharing and CSE do that work downstream.
+
+use crate::arena::Arena;
+use crate::hash::FxHashMap;
+use crate::node::{Cmp, Expr, Func, Func2, Node};
+use crate::number::Number;
+
+impl Arena {
+    /// `a + b`.
+    pub fn add(&self, a: Expr, b: Expr) -> Expr {
+        self.sum([a, b])
+    }
+
+    /// `a − b`.
+    pub fn sub(&self, a: Expr, b: Expr) -> Expr {
+        let nb = self.neg(b);
+        self.sum([a, nb])
+    }
+
+    /// `−a`.
+    pub fn neg(&self, a: Expr) -> Expr {
+        let m1 = self.int(-1);
+        self.product([m1, a])
+    }
+
+    /// `a · b`.
+    pub fn mul(&self, a: Expr, b: Expr) -> Expr {
+        self.product([a, b])
+    }
+
+    /// `a / b`, i.e. `a · b⁻¹`.
+    pub fn div(&self, a: Expr, b: Expr) -> Expr {
+        let rb = self.recip(b);
+        self.product([a, rb])
+    }
+
+    /// `1 / a`.
+    pub fn recip(&self, a: Expr) -> Expr {
+        let m1 = self.int(-1);
+        self.pow(a, m1)
+    }
+
+    /// `a^n` for an integer `n`.
+    pub fn powi(&self, a: Expr, n: i64) -> Expr {
+        let n = self.int(n);
+        self.pow(a, n)
+    }
+
+    /// `√a`, i.e. `a^(1/2)`.
+    pub fn sqrt(&self, a: Expr) -> Expr {
+        let h = self.number(Number::HALF);
+        self.pow(a, h)
+    }
+
+    /// The sum of any number of terms (0 for none).
+    pub fn sum(&self, terms: impl IntoIterator<Item = Expr>) -> Expr {
+        let mut constant = Number::ZERO;
+        let mut order: Vec<Expr> = Vec::new();
+        let mut coeffs: FxHashMap<Expr, Number> = FxHashMap::default();
+        let mut push = |this: &Arena, t: Expr, constant: &mut Number| match this.node(t) {
+            Node::Num(n) => *constant = constant.add(n),
+            _ => {
+                let (c, rest) = this.split_coefficient(t);
+                coeffs
+                    .entry(rest)
+                    .and_modify(|k| *k = k.add(c))
+                    .or_insert_with(|| {
+                        order.push(rest);
+                        c
+                    });
+            }
+        };
+        for t in terms {
+            let node = self.node(t);
+            if let Node::Add(xs) = node {
+                for &x in xs.iter() {
+                    push(self, x, &mut constant);
+                }
+            } else {
+                push(self, t, &mut constant);
+            }
+        }
+        let mut out: Vec<Expr> = Vec::with_capacity(order.len() + 1);
+        for rest in order {
+            let c = coeffs[&rest];
+            if !c.is_zero() {
+                out.push(self.scale(c, rest));
+            }
+        }
+        out.sort_unstable();
+        if !constant.is_zero() {
+            out.insert(0, self.number(constant));
+        }
+        match out.len() {
+            0 => self.number(constant_zero_like(constant)),
+            1 => out[0],
+            _ => self.intern(Node::Add(out.into_boxed_slice())),
+        }
+    }
+
+    /// Splits a term into its numeric coefficient and the rest: `3·x·y → (3, x·y)`, `x → (1, x)`.
+    pub fn split_coefficient(&self, t: Expr) -> (Number, Expr) {
+        match self.node(t) {
+            Node::Mul(xs) => match self.as_number(xs[0]) {
+                Some(c) if xs.len() == 2 => (c, xs[1]),
+                Some(c) => (c, self.intern(Node::Mul(xs[1..].into()))),
+                None => (Number::ONE, t),
+            },
+            Node::Num(n) => (n, self.int(1)),
+            _ => (Number::ONE, t),
+        }
+    }
+
+    /// `c · rest` for a `rest` without numeric coefficient.
+    fn scale(&self, c: Number, rest: Expr) -> Expr {
+        if c.is_one() {
+            return rest;
+        }
+        let cn = self.number(c);
+        match self.node(rest) {
+            Node::Mul(xs) => {
+                let mut v = Vec::with_capacity(xs.len() + 1);
+                v.push(cn);
+                v.extend_from_slice(&xs);
+                self.intern(Node::Mul(v.into_boxed_slice()))
+            }
+            _ => self.intern(Node::Mul(Box::new([cn, rest]))),
+        }
+    }
+
+    /// The product of any number of factors (1 for none).
+    pub fn product(&self, factors: impl IntoIterator<Item = Expr>) -> Expr {
+        let mut coeff = Number::ONE;
+        let mut order: Vec<Expr> = Vec::new();
+        let mut exps: FxHashMap<Expr, Vec<Expr>> = FxHashMap::default();
+        let mut stack: Vec<Expr> = factors.into_iter().collect();
+        stack.reverse();
+        while let Some(f) = stack.pop() {
+            match self.node(f) {
+                Node::Num(n) => coeff = coeff.mul(n),
+                Node::Mul(xs) => stack.extend(xs.iter().rev().copied()),
+                Node::Pow(b, e) => push_power(&mut order, &mut exps, b, e),
+                _ => {
+                    let one = self.int(1);
+                    push_power(&mut order, &mut exps, f, one)
+                }
+            }
+        }
+        if coeff.is_zero() {
+            return self.number(coeff);
+        }
+        let mut out: Vec<Expr> = Vec::with_capacity(order.len());
+        let mut needs_pass = false;
+        for base in order {
+            let e = &exps[&base];
+            let exp = if e.len() == 1 { e[0] } else { self.sum(e.iter().copied()) };
+            let p = self.pow(base, exp);
+            match self.node(p) {
+                Node::Num(n) => coeff = coeff.mul(n),
+                Node::Mul(_) => {
+                    needs_pass = true;
+                    out.push(p)
+                }
+                _ => out.push(p),
+            }
+        }
+        if needs_pass {
+            let c = self.number(coeff);
+            out.push(c);
+            return self.product(out);
+        }
+        if coeff.is_zero() {
+            return self.number(coeff);
+        }
+        out.sort_unstable();
+        if !coeff.is_one() {
+            out.insert(0, self.number(coeff));
+        }
+        match out.len() {
+            0 => self.number(coeff),
+            1 => out[0],
+            _ => self.intern(Node::Mul(out.into_boxed_slice())),
+        }
+    }
+
+    /// `base ^ exponent`.
+    pub fn pow(&self, base: Expr, exponent: Expr) -> Expr {
+        if let Some(n) = self.as_number(exponent) {
+            if n.is_zero() {
+                return self.int(1);
+            }
+            if n.is_one() {
+                return base;
+            }
+            match self.node(base) {
+                Node::Num(b) => {
+                    if let Some(r) = b.pow(n) {
+                        return self.number(r);
+                    }
+                }
+                Node::Pow(b, e) if n.as_integer().is_some() => {
+                    let ne = self.mul(e, exponent);
+                    return self.pow(b, ne);
+                }
+                Node::Mul(xs) if n.as_integer().is_some() => {
+                    let parts: Vec<Expr> = xs.iter().map(|&x| self.pow(x, exponent)).collect();
+                    return self.product(parts);
+                }
+                _ => {}
+            }
+        }
+        if let Some(b) = self.as_number(base) {
+            if b == Number::ONE {
+                return base;
+            }
+            if b == Number::ZERO
+                && self
+                    .as_number(exponent)
+                    .is_some_and(|e| !e.is_negative() && !e.is_zero())
+            {
+                return base;
+            }
+        }
+        self.intern(Node::Pow(base, exponent))
+    }
+
+    /// `f(x)`, folded when `x` is a float constant or an exact value with an exact result.
+    pub fn func(&self, f: Func, x: Expr) -> Expr {
+        match self.node(x) {
+            Node::Num(Number::Float(v)) => return self.float(f.apply(v)),
+            Node::Num(n @ Number::Rational(..)) => {
+                if n.is_zero() {
+                    match f {
+                        Func::Cos | Func::Cosh | Func::Exp => return self.int(1),
+                        Func::Log | Func::Acos | Func::Acosh => {}
+                        _ => return self.int(0),
+                    }
+                }
+                if n.is_one() && f == Func::Log {
+                    return self.int(0);
+                }
+                if f == Func::Abs {
+                    return self.number(if n.is_negative() { n.neg() } else { n });
+                }
+                if f == Func::Sign {
+                    return self.int(if n.is_negative() { -1 } else { 1 });
+                }
+            }
+            Node::Func(g, _) if g == f && matches!(f, Func::Abs | Func::Sign) => return x,
+            _ => {}
+        }
+        self.intern(Node::Func(f, x))
+    }
+
+    /// `f(a, b)`, folded for float constants and for `min(x, x)`, `max(x, x)`.
+    pub fn func2(&self, f: Func2, a: Expr, b: Expr) -> Expr {
+        if a == b && matches!(f, Func2::Min | Func2::Max) {
+            return a;
+        }
+        if let (Some(x), Some(y)) = (self.as_number(a), self.as_number(b)) {
+            let both_exact = matches!((x, y), (Number::Rational(..), Number::Rational(..)));
+            match f {
+                Func2::Min | Func2::Max if both_exact => {
+                    let pick_a = (x.total_cmp(y) == std::cmp::Ordering::Less) == (f == Func2::Min);
+                    return if pick_a { a } else { b };
+                }
+                _ if !both_exact => return self.float(f.apply(x.to_f64(), y.to_f64())),
+                _ => {}
+            }
+        }
+        self.intern(Node::Func2(f, a, b))
+    }
+
+    /// `atan2(y, x)`.
+    pub fn atan2(&self, y: Expr, x: Expr) -> Expr {
+        self.func2(Func2::Atan2, y, x)
+    }
+
+    /// `min(a, b)`.
+    pub fn min(&self, a: Expr, b: Expr) -> Expr {
+        self.func2(Func2::Min, a, b)
+    }
+
+    /// `max(a, b)`.
+    pub fn max(&self, a: Expr, b: Expr) -> Expr {
+        self.func2(Func2::Max, a, b)
+    }
+
+    /// `if lhs <cmp> rhs { then } else { otherwise }`, folded when the comparison is constant or the
+    /// branches are equal.
+    pub fn select(&self, cmp: Cmp, lhs: Expr, rhs: Expr, then: Expr, otherwise: Expr) -> Expr {
+        if then == otherwise {
+            return then;
+        }
+        if let (Some(x), Some(y)) = (self.as_number(lhs), self.as_number(rhs)) {
+            return if cmp.holds(x.to_f64(), y.to_f64()) { then } else { otherwise };
+        }
+        self.intern(Node::Select {
+            cmp,
+            lhs,
+            rhs,
+            then,
+            otherwise,
+        })
+    }
+
+    /// SymPy's `Heaviside(x, h0)`: 0 for `x < 0`, `h0` at 0, 1 for `x > 0`.
+    pub fn heaviside(&self, x: Expr, h0: Expr) -> Expr {
+        let (zero, one) = (self.int(0), self.int(1));
+        let inner = self.select(Cmp::Lt, x, zero, zero, h0);
+        self.select(Cmp::Gt, x, zero, one, inner)
+    }
+}
+
+fn constant_zero_like(c: Number) -> Number {
+    match c {
+        Number::Float(_) => Number::Float(0.0),
+        Number::Rational(..) => Number::ZERO,
+    }
+}
+
+fn push_power(order: &mut Vec<Expr>, exps: &mut FxHashMap<Expr, Vec<Expr>>, base: Expr, e: Expr) {
+    exps.entry(base)
+        .or_insert_with(|| {
+            order.push(base);
+            Vec::new()
+        })
+        .push(e);
+}
+
+macro_rules! unary {
+    ($($(#[$doc:meta])* $name:ident => $f:ident;)*) => {
+        impl Arena {
+            $( $(#[$doc])* pub fn $name(&self, x: Expr) -> Expr { self.func(Func::$f, x) } )*
+        }
+    };
+}
+
+unary! {
+    /// `sin x`.
+    sin => Sin;
+    /// `cos x`.
+    cos => Cos;
+    /// `tan x`.
+    tan => Tan;
+    /// `asin x`.
+    asin => Asin;
+    /// `acos x`.
+    acos => Acos;
+    /// `atan x`.
+    atan => Atan;
+    /// `sinh x`.
+    sinh => Sinh;
+    /// `cosh x`.
+    cosh => Cosh;
+    /// `tanh x`.
+    tanh => Tanh;
+    /// `asinh x`.
+    asinh => Asinh;
+    /// `acosh x`.
+    acosh => Acosh;
+    /// `atanh x`.
+    atanh => Atanh;
+    /// `exp x`.
+    exp => Exp;
+    /// `log x` (natural).
+    log => Log;
+    /// `|x|`.
+    abs => Abs;
+    /// `sign x`.
+    sign => Sign;
+}
