@@ -2,6 +2,8 @@
 //!
 //! Coefficients are Hairer's (as also tabulated by SciPy's `dop853_coefficients`).
 
+#![allow(clippy::excessive_precision)] // coefficients kept exactly as published
+
 use crate::control::{Decision, PiController};
 use crate::error::Error;
 use crate::stepper::{Ctx, Stepper, clamp_step, hinit, step_too_small};
@@ -347,7 +349,17 @@ impl Stepper for Dop853 {
             Some(h) => h,
             None => {
                 let (k0, rest) = self.k.split_at_mut(1);
-                hinit(ctx, sys, t, x, &k0[0], 8, t_end - t, &mut self.xs, &mut rest[0])?
+                hinit(
+                    ctx,
+                    sys,
+                    t,
+                    x,
+                    &k0[0],
+                    8,
+                    t_end - t,
+                    &mut self.xs,
+                    &mut rest[0],
+                )?
             }
         };
         Ok(())

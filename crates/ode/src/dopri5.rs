@@ -109,19 +109,19 @@ impl Dopri5 {
         }
         ctx.rhs(sys, t + C5 * h, xs, k5)?;
         for i in 0..n {
-            xs[i] = x[i]
-                + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            xs[i] =
+                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
         ctx.rhs(sys, t_new, xs, k6)?;
         let xn = &mut self.x_new;
         for i in 0..n {
-            xn[i] = x[i]
-                + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
+            xn[i] =
+                x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         ctx.rhs(sys, t_new, xn, k7)?;
         for i in 0..n {
-            self.err[i] = h
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            self.err[i] =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         Ok(())
     }

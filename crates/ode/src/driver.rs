@@ -135,7 +135,10 @@ impl Solver {
     ) -> Result<(), String> {
         let n = self.n;
         if sys.dim() != n {
-            return Err(format!("system dimension {} != solver dimension {n}", sys.dim()));
+            return Err(format!(
+                "system dimension {} != solver dimension {n}",
+                sys.dim()
+            ));
         }
         if x0.len() != n {
             return Err(format!("x0 has {} components, system has {n}", x0.len()));

@@ -1,5 +1,7 @@
 //! Adaptive integrators for `M(t, x) x' = f(t, x)`.
 #![forbid(unsafe_code)]
+// Numeric kernels index several arrays in lockstep; explicit ranges read clearer.
+#![allow(clippy::needless_range_loop)]
 
 mod control;
 mod dop853;

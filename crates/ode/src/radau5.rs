@@ -13,7 +13,10 @@ pub(crate) struct Radau5 {
 
 impl Radau5 {
     pub(crate) fn new(n: usize) -> Self {
-        Self { t: 0.0, x: vec![0.0; n] }
+        Self {
+            t: 0.0,
+            x: vec![0.0; n],
+        }
     }
 }
 
@@ -28,13 +31,28 @@ impl Stepper for Radau5 {
     ) -> Result<(), Error> {
         self.t = t;
         self.x.copy_from_slice(x);
-        Err(Error::BadInput { what: "not implemented".into() })
+        Err(Error::BadInput {
+            what: "not implemented".into(),
+        })
     }
-    fn step<S: System + ?Sized>(&mut self, _ctx: &mut Ctx<'_>, _sys: &mut S, _t_end: f64) -> Result<(), Error> {
+    fn step<S: System + ?Sized>(
+        &mut self,
+        _ctx: &mut Ctx<'_>,
+        _sys: &mut S,
+        _t_end: f64,
+    ) -> Result<(), Error> {
         unreachable!()
     }
-    fn t(&self) -> f64 { self.t }
-    fn x(&self) -> &[f64] { &self.x }
-    fn t_old(&self) -> f64 { self.t }
-    fn interpolate(&self, _t: f64, out: &mut [f64]) { out.copy_from_slice(&self.x) }
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn x(&self) -> &[f64] {
+        &self.x
+    }
+    fn t_old(&self) -> f64 {
+        self.t
+    }
+    fn interpolate(&self, _t: f64, out: &mut [f64]) {
+        out.copy_from_slice(&self.x)
+    }
 }
