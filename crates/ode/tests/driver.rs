@@ -121,7 +121,7 @@ fn t_eval_by_dense_output_does_not_shorten_steps() {
 
 #[test]
 fn falling_ball_terminal_event() {
-    let g = 9.81;
+    let g: f64 = 9.81;
     let h0 = 10.0;
     let t_hit = (2.0 * h0 / g).sqrt();
     let t_five = (2.0 * 5.0 / g).sqrt();
