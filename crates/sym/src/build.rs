@@ -61,34 +61,46 @@ impl Arena {
     /// The sum of any number of terms (0 for none).
     pub fn sum(&self, terms: impl IntoIterator<Item = Expr>) -> Expr {
         let mut constant = Number::ZERO;
-        let mut order: Vec<Expr> = Vec::new();
-        let mut coeffs: FxHashMap<Expr, Number> = FxHashMap::default();
-        let mut push = |this: &Arena, t: Expr, constant: &mut Number| match this.node(t) {
-            Node::Num(n) => *constant = constant.add(n),
-            _ => {
-                let (c, rest) = this.split_coefficient(t);
-                coeffs
-                    .entry(rest)
-                    .and_modify(|k| *k = k.add(c))
-                    .or_insert_with(|| {
-                        order.push(rest);
-                        c
-                    });
+        // (rest, coefficient) in first-seen order; linear search is faster than hashing for the
+        // short sums that dominate, a side index takes over for long ones.
+        let mut acc: Vec<(Expr, Number)> = Vec::new();
+        let mut index: FxHashMap<Expr, usize> = FxHashMap::default();
+        let mut push = |t: Expr, constant: &mut Number| {
+            if let Some(n) = self.as_number(t) {
+                *constant = constant.add(n);
+                return;
+            }
+            let (c, rest) = self.split_coefficient(t);
+            let pos = if acc.len() < LINEAR_SCAN {
+                acc.iter().position(|&(r, _)| r == rest)
+            } else {
+                if index.is_empty() {
+                    index.extend(acc.iter().enumerate().map(|(i, &(r, _))| (r, i)));
+                }
+                index.get(&rest).copied()
+            };
+            match pos {
+                Some(i) => acc[i].1 = acc[i].1.add(c),
+                None => {
+                    if !index.is_empty() || acc.len() >= LINEAR_SCAN {
+                        index.insert(rest, acc.len());
+                    }
+                    acc.push((rest, c));
+                }
             }
         };
         for t in terms {
-            let node = self.node(t);
-            if let Node::Add(xs) = node {
-                for &x in xs.iter() {
-                    push(self, x, &mut constant);
-                }
-            } else {
-                push(self, t, &mut constant);
+            let children = self.with_node(t, |n| match n {
+                Node::Add(xs) => Some(xs.clone()),
+                _ => None,
+            });
+            match children {
+                Some(xs) => xs.iter().for_each(|&x| push(x, &mut constant)),
+                None => push(t, &mut constant),
             }
         }
-        let mut out: Vec<Expr> = Vec::with_capacity(order.len() + 1);
-        for rest in order {
-            let c = coeffs[&rest];
+        let mut out: Vec<Expr> = Vec::with_capacity(acc.len() + 1);
+        for (rest, c) in acc {
             if !c.is_zero() {
                 out.push(self.scale(c, rest));
             }
@@ -137,29 +149,36 @@ impl Arena {
     /// The product of any number of factors (1 for none).
     pub fn product(&self, factors: impl IntoIterator<Item = Expr>) -> Expr {
         let mut coeff = Number::ONE;
-        let mut order: Vec<Expr> = Vec::new();
-        let mut exps: FxHashMap<Expr, Vec<Expr>> = FxHashMap::default();
+        // (base, exponents) in first-seen order, found by linear search (products are short).
+        let mut powers: Vec<(Expr, Vec<Expr>)> = Vec::new();
+        let one = self.int(1);
         let mut stack: Vec<Expr> = factors.into_iter().collect();
         stack.reverse();
         while let Some(f) = stack.pop() {
-            match self.node(f) {
-                Node::Num(n) => coeff = coeff.mul(n),
-                Node::Mul(xs) => stack.extend(xs.iter().rev().copied()),
-                Node::Pow(b, e) => push_power(&mut order, &mut exps, b, e),
-                _ => {
-                    let one = self.int(1);
-                    push_power(&mut order, &mut exps, f, one)
+            let (base, e) = match self.node(f) {
+                Node::Num(n) => {
+                    coeff = coeff.mul(n);
+                    continue;
                 }
+                Node::Mul(xs) => {
+                    stack.extend(xs.iter().rev().copied());
+                    continue;
+                }
+                Node::Pow(b, e) => (b, e),
+                _ => (f, one),
+            };
+            match powers.iter_mut().find(|(b, _)| *b == base) {
+                Some((_, es)) => es.push(e),
+                None => powers.push((base, vec![e])),
             }
         }
         if coeff.is_zero() {
             return self.number(coeff);
         }
-        let mut out: Vec<Expr> = Vec::with_capacity(order.len());
+        let mut out: Vec<Expr> = Vec::with_capacity(powers.len());
         let mut needs_pass = false;
-        for base in order {
-            let e = &exps[&base];
-            let exp = if e.len() == 1 { e[0] } else { self.sum(e.iter().copied()) };
+        for (base, e) in powers {
+            let exp = if e.len() == 1 { e[0] } else { self.sum(e) };
             let p = self.pow(base, exp);
             match self.node(p) {
                 Node::Num(n) => coeff = coeff.mul(n),
@@ -325,14 +344,8 @@ fn constant_zero_like(c: Number) -> Number {
     }
 }
 
-fn push_power(order: &mut Vec<Expr>, exps: &mut FxHashMap<Expr, Vec<Expr>>, base: Expr, e: Expr) {
-    exps.entry(base)
-        .or_insert_with(|| {
-            order.push(base);
-            Vec::new()
-        })
-        .push(e);
-}
+/// Below this many distinct terms a sum finds like terms by linear search.
+const LINEAR_SCAN: usize = 16;
 
 macro_rules! unary {
     ($($(#[$doc:meta])* $name:ident => $f:ident;)*) => {
