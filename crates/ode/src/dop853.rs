@@ -336,6 +336,7 @@ impl Stepper for Dop853 {
         t: f64,
         x: &[f64],
         t_end: f64,
+        _segment: usize,
     ) -> Result<(), Error> {
         self.t = t;
         self.t_old = t;

@@ -185,6 +185,11 @@ impl Solver {
                 o.method
             ));
         }
+        if o.method == Method::Rodas5P && sys.mass_kind() == MassKind::StateDependent {
+            return Err(
+                "Rodas5P supports constant mass matrices only; use Radau5 for M(t, x)".into(),
+            );
+        }
         Ok(())
     }
 }
@@ -255,7 +260,7 @@ fn run<S: System + ?Sized, M: Stepper>(
         if seg > 0 {
             sc.start.copy_from_slice(st.x());
         }
-        if let Err(e) = st.begin(&mut ctx, sys, ta, &sc.start, tb) {
+        if let Err(e) = st.begin(&mut ctx, sys, ta, &sc.start, tb, seg) {
             return Err(fail(st, sol, &ctx, e));
         }
         while st.t() < tb {

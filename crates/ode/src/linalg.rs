@@ -6,8 +6,6 @@
 //! must be reported (faer's partial-pivoting LU does not report one).
 //! Matrices are row-major `n*n`.
 
-#![allow(dead_code)] // used by the implicit methods, added next
-
 /// Real LU factors `P A = L U` stored in place.
 #[derive(Debug, Clone)]
 pub(crate) struct Lu {

@@ -140,7 +140,8 @@ pub(crate) fn hinit<S: System + ?Sized>(
 /// An integration method driven step by step.
 pub(crate) trait Stepper {
     /// Start (or restart) at `(t, x)`, integrating towards `t_end`: fresh
-    /// first stage, initial step, Jacobian.
+    /// first stage, initial step, Jacobian. `segment` is the segment index
+    /// (0 at the start of a solve).
     fn begin<S: System + ?Sized>(
         &mut self,
         ctx: &mut Ctx<'_>,
@@ -148,6 +149,7 @@ pub(crate) trait Stepper {
         t: f64,
         x: &[f64],
         t_end: f64,
+        segment: usize,
     ) -> Result<(), Error>;
 
     /// Take one accepted step (retrying internally after rejections),

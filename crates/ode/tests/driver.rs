@@ -5,7 +5,12 @@ use sinew_ode::{
     Direction, Error, Event, FnSystem, Method, Options, Solver, Status, System, solve,
 };
 
-const METHODS: [Method; 2] = [Method::Dopri5, Method::Dop853];
+const METHODS: [Method; 4] = [
+    Method::Dopri5,
+    Method::Dop853,
+    Method::Radau5,
+    Method::Rodas5P,
+];
 
 /// x' = -x + u(t), u piecewise constant switching at 0.5 and 1.5, set only
 /// in `enter_segment`. Records every rhs time to check segment discipline.

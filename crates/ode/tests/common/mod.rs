@@ -143,6 +143,24 @@ impl System for RoberDae {
         f[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
         f[2] = y[0] + y[1] + y[2] - 1.0;
     }
+    // Exact Jacobian: forward differences with Hairer's increment
+    // sqrt(eps * 1e-5) ~ 5e-11 are far larger than y2 ~ 1e-13 late in the
+    // run, and Rosenbrock methods (unlike Newton-based RADAU5) lose accuracy
+    // with an inexact Jacobian.
+    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
+        j.copy_from_slice(&[
+            -0.04,
+            1e4 * y[2],
+            1e4 * y[1],
+            0.04,
+            -1e4 * y[2] - 6e7 * y[1],
+            -1e4 * y[1],
+            1.0,
+            1.0,
+            1.0,
+        ]);
+        true
+    }
     fn mass_kind(&self) -> MassKind {
         MassKind::Constant
     }
