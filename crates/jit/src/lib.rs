@@ -1,1 +1,62 @@
-//! placeholder
+//! # sinew-jit: symbolic expressions → SSA IR → native code
+//!
+//! The pipeline: a [`KernelSpec`] names input arrays of atoms and output arrays of expressions of a
+//! [`sinew_sym::Arena`]; [`Ir::lower`] turns it into a flat SSA [`Ir`] (CSE, constant pooling and
+//! folding, power chains, `sincos` pairing, negations folded into subtractions, dead values
+//! removed) split into a parameter *prelude* and a *main* function; [`Kernel::compile`] JIT-compiles
+//! both with Cranelift. The IR prints as text, counts its operations ([`Ir::op_counts`]), has an
+//! interpreter ([`Ir::eval`]) and a C emitter ([`emit_c`]).
+//!
+//! ```
+//! use sinew_sym::Arena;
+//! use sinew_jit::{Kernel, KernelSpec};
+//! let a = Arena::new();
+//! let (q, qd) = (a.dynamic("q"), a.dynamic_derivative("q", 1));
+//! let (l, g) = (a.symbol("l"), a.symbol("g"));
+//! let acc = a.mul(a.neg(a.div(g, l)), a.sin(q)); // -g/l*sin(q)
+//! let spec = KernelSpec::new("pendulum")
+//!     .input("x", [q, qd])
+//!     .params("p", [l, g])
+//!     .output("xdot", [qd, acc]);
+//! let k = Kernel::compile(&a, &spec).unwrap();
+//! let mut xdot = [0.0; 2];
+//! k.eval(&[&[0.5, 0.1], &[2.0, 9.81]], &mut [&mut xdot]).unwrap();
+//! assert_eq!(xdot, [0.1, -9.81 / 2.0 * 0.5f64.sin()]);
+//!
+//! // Hot loops: an evaluator owns its buffers (lengths fixed once), and reruns the prelude only
+//! // when a parameter array was written.
+//! let mut ev = k.evaluator();
+//! ev.input_mut(1).copy_from_slice(&[2.0, 9.81]);
+//! ev.input_mut(0).copy_from_slice(&[0.5, 0.1]);
+//! ev.run();
+//! assert_eq!(ev.output(0), &xdot);
+//! ```
+//!
+//! ## Semantics
+//! Results equal [`sinew_sym::Arena::eval_many`] bit for bit (NaN payloads aside) with one
+//! documented exception: integral *float* exponents `x^k.0` with `|k| ≤ 4` become multiplication
+//! chains (≤ 5 ulp from `powf`). `min`/`max` follow IEEE 754-2019 `minimum`/`maximum` (NaN if either
+//! argument is NaN, `-0 < +0`), as the symbolic core documents them.
+
+mod codegen;
+mod emit_c;
+mod error;
+mod hoist;
+mod interp;
+mod ir;
+mod kernel;
+mod lower;
+mod math;
+mod op;
+mod passes;
+mod print;
+mod rewrite;
+mod spec;
+
+pub use emit_c::emit_c;
+pub use error::{JitError, Result};
+pub use ir::{ArrayDecl, F64, Function, Inst, Ir, OpCounts, OpKind, Value};
+pub use kernel::{CompileOptions, Evaluator, EvaluatorX2, Kernel, RawKernelFn};
+pub use lower::{LowerOptions, MAX_FLOAT_POWI, lower};
+pub use op::{BinaryOp, MathFn, MathFn2, UnaryOp, maximum, minimum};
+pub use spec::{CACHE_NAME, InputArray, KernelSpec, OutputArray};

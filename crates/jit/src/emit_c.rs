@@ -1,0 +1,7 @@
+//! placeholder
+use crate::ir::Ir;
+/// Emits C.
+pub fn emit_c(ir: &Ir) -> String {
+    let _ = ir;
+    String::new()
+}

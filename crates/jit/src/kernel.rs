@@ -1,0 +1,495 @@
+//! Compiled kernels: the JIT module that owns the machine code, the safe calling wrappers, and the
+//! evaluators for hot loops.
+//!
+//! This module (with the function-pointer cast at compile time) is the crate's only `unsafe`
+//! boundary: calling compiled code and freeing it.
+
+use std::ptr;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
+
+use cranelift_codegen::isa::OwnedTargetIsa;
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_frontend::FunctionBuilderContext;
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{Module, default_libcall_names};
+use sinew_sym::Arena;
+
+use crate::codegen::{Lanes, codegen_err, define};
+use crate::error::{JitError, Result};
+use crate::interp::check_arrays;
+use crate::ir::{ArrayDecl, Ir};
+use crate::math;
+use crate::spec::KernelSpec;
+
+/// The machine-level signature of every compiled function (the platform's C convention):
+/// `inputs[i]` points at the first element of input array `i`, `outputs[j]` at output array `j`.
+///
+/// The main function takes the kernel's input arrays followed by the parameter cache; the prelude
+/// takes the same input arrays (it reads only the constant ones) and writes the cache as its only
+/// output. In the two-lane variants every array element is a pair of doubles (lane 0, lane 1), so
+/// an array of `n` elements spans `2n` doubles. The function reads every input element it needs,
+/// writes every output element, and touches nothing else.
+pub type RawKernelFn = unsafe extern "C" fn(inputs: *const *const f64, outputs: *const *mut f64);
+
+/// Code-generation choices.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CompileOptions {
+    /// Also compile the two-lane (`f64x2`) variant for [`Kernel::eval_x2`] and [`EvaluatorX2`]
+    /// (default false: it doubles compile time).
+    pub x2: bool,
+    /// Run Cranelift's IR verifier (default: on in debug builds, off in release builds).
+    pub verifier: bool,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        CompileOptions {
+            x2: false,
+            verifier: cfg!(debug_assertions),
+        }
+    }
+}
+
+/// A JIT-compiled kernel. Cloning is cheap (a reference count); the machine code is freed when the
+/// last clone (and the last [`Evaluator`]) drops. `Send + Sync`: one kernel serves many threads.
+#[derive(Clone)]
+pub struct Kernel {
+    inner: Arc<Compiled>,
+}
+
+struct Compiled {
+    ir: Ir,
+    prelude: Option<RawKernelFn>,
+    main: RawKernelFn,
+    prelude_x2: Option<RawKernelFn>,
+    main_x2: Option<RawKernelFn>,
+    /// Owns the executable memory the pointers above point into.
+    module: Mutex<Option<JITModule>>,
+}
+
+impl Drop for Compiled {
+    fn drop(&mut self) {
+        let slot = self
+            .module
+            .get_mut()
+            .unwrap_or_else(PoisonError::into_inner);
+        if let Some(module) = slot.take() {
+            // SAFETY: the function pointers into this module live only in `self`, which is being
+            // dropped: no handle (Kernel, Evaluator) remains, so no call is running or can start.
+            unsafe { module.free_memory() };
+        }
+    }
+}
+
+fn isa(verifier: bool) -> Result<OwnedTargetIsa> {
+    static ISAS: [OnceLock<std::result::Result<OwnedTargetIsa, String>>; 2] =
+        [OnceLock::new(), OnceLock::new()];
+    ISAS[verifier as usize]
+        .get_or_init(|| {
+            let mut fb = settings::builder();
+            let set = |fb: &mut settings::Builder, k: &str, v: &str| {
+                fb.set(k, v).map_err(|e| format!("setting {k}={v}: {e}"))
+            };
+            set(&mut fb, "opt_level", "speed")?;
+            set(
+                &mut fb,
+                "enable_verifier",
+                if verifier { "true" } else { "false" },
+            )?;
+            set(&mut fb, "use_colocated_libcalls", "false")?;
+            set(&mut fb, "is_pic", "false")?;
+            let builder = cranelift_native::builder().map_err(|e| e.to_string())?;
+            builder
+                .finish(settings::Flags::new(fb))
+                .map_err(|e| e.to_string())
+        })
+        .clone()
+        .map_err(JitError::Codegen)
+}
+
+impl Kernel {
+    /// Lowers `spec` (default [`LowerOptions`](crate::LowerOptions)) and compiles it (default
+    /// [`CompileOptions`]).
+    pub fn compile(arena: &Arena, spec: &KernelSpec) -> Result<Kernel> {
+        Kernel::from_ir(Ir::lower(arena, spec)?, &CompileOptions::default())
+    }
+
+    /// Compiles lowered IR.
+    pub fn from_ir(ir: Ir, options: &CompileOptions) -> Result<Kernel> {
+        let mut jb = JITBuilder::with_isa(isa(options.verifier)?, default_libcall_names());
+        for (name, p) in math::symbols() {
+            jb.symbol(name, p);
+        }
+        let mut module = JITModule::new(jb);
+        let mut ctx = module.make_context();
+        let mut fctx = FunctionBuilderContext::new();
+        let has_prelude = !ir.prelude.is_empty();
+        let mut ids = Vec::new();
+        let variants: &[Lanes] = if options.x2 {
+            &[Lanes::One, Lanes::Two]
+        } else {
+            &[Lanes::One]
+        };
+        for &lanes in variants {
+            let suffix = if lanes == Lanes::Two { "_x2" } else { "" };
+            let prelude = if has_prelude {
+                let name = format!("{}{suffix}", ir.prelude.name);
+                Some(define(
+                    &mut module,
+                    &mut ctx,
+                    &mut fctx,
+                    &ir.prelude,
+                    &name,
+                    lanes,
+                )?)
+            } else {
+                None
+            };
+            let name = format!("{}{suffix}", ir.main.name);
+            let main = define(&mut module, &mut ctx, &mut fctx, &ir.main, &name, lanes)?;
+            ids.push((prelude, main));
+        }
+        module.finalize_definitions().map_err(codegen_err)?;
+        let get = |id| {
+            let p = module.get_finalized_function(id);
+            // SAFETY: `id` was defined by `define` with exactly the signature `RawKernelFn`
+            // describes (two pointer arguments, no result, the module's default C convention).
+            unsafe { std::mem::transmute::<*const u8, RawKernelFn>(p) }
+        };
+        let (prelude, main) = (ids[0].0.map(get), get(ids[0].1));
+        let (prelude_x2, main_x2) = match ids.get(1) {
+            Some(&(p, m)) => (p.map(get), Some(get(m))),
+            None => (None, None),
+        };
+        Ok(Kernel {
+            inner: Arc::new(Compiled {
+                ir,
+                prelude,
+                main,
+                prelude_x2,
+                main_x2,
+                module: Mutex::new(Some(module)),
+            }),
+        })
+    }
+
+    /// The IR this kernel was compiled from.
+    pub fn ir(&self) -> &Ir {
+        &self.inner.ir
+    }
+
+    /// The input arrays, in call order (without the cache).
+    pub fn inputs(&self) -> &[ArrayDecl] {
+        self.inner.ir.inputs()
+    }
+
+    /// The output arrays, in call order.
+    pub fn outputs(&self) -> &[ArrayDecl] {
+        self.inner.ir.outputs()
+    }
+
+    /// True if the two-lane variant was compiled.
+    pub fn has_x2(&self) -> bool {
+        self.inner.main_x2.is_some()
+    }
+
+    /// Evaluates once: checks array counts and lengths, runs the prelude into a temporary cache,
+    /// then the main function. For repeated calls use an [`Evaluator`], which skips the checks and
+    /// reruns the prelude only when parameters change.
+    pub fn eval(&self, inputs: &[&[f64]], outputs: &mut [&mut [f64]]) -> Result<()> {
+        let ir = &self.inner.ir;
+        check_arrays("input", ir.inputs(), inputs.iter().map(|a| a.len()))?;
+        check_arrays("output", ir.outputs(), outputs.iter().map(|a| a.len()))?;
+        let mut cache = vec![0.0; ir.cache_len()];
+        let ins = inputs.iter().map(|a| a.as_ptr());
+        let outs = outputs.iter_mut().map(|a| a.as_mut_ptr());
+        // SAFETY: the lengths were checked against the declarations the code was generated from.
+        unsafe { run(self.inner.prelude, self.inner.main, ins, &mut cache, outs) };
+        Ok(())
+    }
+
+    /// Evaluates two argument sets at once with the two-lane variant: `inputs[lane]` and
+    /// `outputs[lane]` are laid out as for [`Kernel::eval`]. Checks everything, copies into and
+    /// out of interleaved buffers; an [`EvaluatorX2`] avoids the copies.
+    pub fn eval_x2(&self, inputs: [&[&[f64]]; 2], outputs: [&mut [&mut [f64]]; 2]) -> Result<()> {
+        let ir = &self.inner.ir;
+        for lane in inputs {
+            check_arrays("input", ir.inputs(), lane.iter().map(|a| a.len()))?;
+        }
+        for lane in &outputs {
+            check_arrays("output", ir.outputs(), lane.iter().map(|a| a.len()))?;
+        }
+        let mut ev = self.evaluator_x2()?;
+        for (lane, arrays) in inputs.iter().enumerate() {
+            for (i, a) in arrays.iter().enumerate() {
+                for (slot, &x) in ev.input_mut(i).iter_mut().zip(a.iter()) {
+                    slot[lane] = x;
+                }
+            }
+        }
+        ev.run();
+        for (lane, arrays) in outputs.into_iter().enumerate() {
+            for (j, a) in arrays.iter_mut().enumerate() {
+                for (o, pair) in a.iter_mut().zip(ev.output(j)) {
+                    *o = pair[lane];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// An evaluator with zeroed buffers for this kernel.
+    pub fn evaluator(&self) -> Evaluator {
+        let ir = &self.inner.ir;
+        Evaluator {
+            kernel: self.clone(),
+            inputs: ir
+                .inputs()
+                .iter()
+                .map(|d| vec![0.0; d.len].into())
+                .collect(),
+            outputs: ir
+                .outputs()
+                .iter()
+                .map(|d| vec![0.0; d.len].into())
+                .collect(),
+            cache: vec![0.0; ir.cache_len()].into(),
+            stale: true,
+        }
+    }
+
+    /// A two-lane evaluator with zeroed buffers, or [`JitError::NoX2Variant`].
+    pub fn evaluator_x2(&self) -> Result<EvaluatorX2> {
+        if !self.has_x2() {
+            return Err(JitError::NoX2Variant);
+        }
+        let ir = &self.inner.ir;
+        Ok(EvaluatorX2 {
+            kernel: self.clone(),
+            inputs: ir
+                .inputs()
+                .iter()
+                .map(|d| vec![[0.0; 2]; d.len].into())
+                .collect(),
+            outputs: ir
+                .outputs()
+                .iter()
+                .map(|d| vec![[0.0; 2]; d.len].into())
+                .collect(),
+            cache: vec![[0.0; 2]; ir.cache_len()].into(),
+            stale: true,
+        })
+    }
+}
+
+/// Up to this many arrays the pointer tables live on the stack.
+const STACK_TABLE: usize = 16;
+
+/// Calls `f` with a pointer to a table holding `ptrs` (on the stack when short).
+fn with_table<T, R>(
+    ptrs: impl ExactSizeIterator<Item = *const T>,
+    f: impl FnOnce(*const *const T) -> R,
+) -> R {
+    if ptrs.len() <= STACK_TABLE {
+        let mut t = [ptr::null::<T>(); STACK_TABLE];
+        for (slot, p) in t.iter_mut().zip(ptrs) {
+            *slot = p;
+        }
+        f(t.as_ptr())
+    } else {
+        let t: Vec<*const T> = ptrs.collect();
+        f(t.as_ptr())
+    }
+}
+
+/// Runs the prelude (if any) into `cache`, then the main function.
+///
+/// # Safety
+/// `ins` and `outs` must point at arrays of exactly the lengths the functions were compiled for
+/// (in the lane layout they were compiled for), `cache` must have the cache length, and none of the
+/// output arrays may overlap an input array or each other.
+unsafe fn run<T>(
+    prelude: Option<RawKernelFn>,
+    main: RawKernelFn,
+    ins: impl ExactSizeIterator<Item = *const T> + Clone,
+    cache: &mut [T],
+    outs: impl ExactSizeIterator<Item = *mut T>,
+) {
+    if let Some(p) = prelude {
+        let cache_ptr = cache.as_mut_ptr() as *mut f64;
+        with_table(ins.clone().map(|p| p as *const f64), |it| {
+            with_table(std::iter::once(cache_ptr as *const f64), |ot| {
+                // SAFETY: per this function's contract; the prelude reads the inputs and writes
+                // only the cache.
+                unsafe { p(it, ot as *const *mut f64) }
+            })
+        });
+    }
+    let cache_ptr = cache.as_ptr() as *const f64;
+    let all_ins = ins
+        .map(|p| p as *const f64)
+        .chain(std::iter::once(cache_ptr));
+    with_table(ExactChain(all_ins), |it| {
+        with_table(outs.map(|p| p as *const f64), |ot| {
+            // SAFETY: per this function's contract; the main function reads inputs and cache and
+            // writes only the outputs.
+            unsafe { main(it, ot as *const *mut f64) }
+        })
+    });
+}
+
+/// An iterator adapter restoring `ExactSizeIterator` for a chain (the lengths are known).
+struct ExactChain<I>(I);
+
+impl<I: Iterator> Iterator for ExactChain<I> {
+    type Item = I::Item;
+    fn next(&mut self) -> Option<I::Item> {
+        self.0.next()
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.0.size_hint()
+    }
+}
+impl<I: Iterator> ExactSizeIterator for ExactChain<I> {}
+
+/// Owned, correctly sized buffers for repeated evaluation without checks.
+///
+/// Write inputs with [`Evaluator::input_mut`] (or [`Evaluator::set_input`]), call
+/// [`Evaluator::run`], read [`Evaluator::output`]. Writing a constant (parameter) array marks the
+/// cache stale; the next `run` recomputes it first. `Send`: give each thread its own evaluator of a
+/// shared [`Kernel`].
+pub struct Evaluator {
+    kernel: Kernel,
+    inputs: Vec<Box<[f64]>>,
+    outputs: Vec<Box<[f64]>>,
+    cache: Box<[f64]>,
+    stale: bool,
+}
+
+impl Evaluator {
+    /// The kernel evaluated.
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    /// Input array `i` (panics if out of range).
+    pub fn input(&self, i: usize) -> &[f64] {
+        &self.inputs[i]
+    }
+
+    /// Input array `i` for writing (panics if out of range). Marks the parameter cache stale if the
+    /// array is constant.
+    pub fn input_mut(&mut self, i: usize) -> &mut [f64] {
+        self.stale |= self.kernel.inner.ir.inputs()[i].constant;
+        &mut self.inputs[i]
+    }
+
+    /// Copies `values` into input array `i`, checking the length.
+    pub fn set_input(&mut self, i: usize, values: &[f64]) -> Result<()> {
+        let d = &self.kernel.inner.ir.inputs()[i];
+        if values.len() != d.len {
+            return Err(JitError::ArrayLength {
+                array: d.name.clone(),
+                expected: d.len,
+                got: values.len(),
+            });
+        }
+        self.input_mut(i).copy_from_slice(values);
+        Ok(())
+    }
+
+    /// Output array `j` as of the last [`Evaluator::run`] (panics if out of range).
+    pub fn output(&self, j: usize) -> &[f64] {
+        &self.outputs[j]
+    }
+
+    /// Evaluates: the prelude if a parameter array changed since the last run, then the main
+    /// function. No checks: the buffers were sized at construction.
+    pub fn run(&mut self) {
+        let k = &self.kernel.inner;
+        let prelude = if self.stale { k.prelude } else { None };
+        self.stale = false;
+        let ins = self.inputs.iter().map(|a| a.as_ptr());
+        let outs = self.outputs.iter_mut().map(|a| a.as_mut_ptr());
+        // SAFETY: the buffers were allocated with the declared lengths and are never resized; the
+        // cache is only valid after the prelude ran, which `stale` (initially true) guarantees.
+        unsafe { run(prelude, k.main, ins, &mut self.cache, outs) };
+    }
+}
+
+/// Owned two-lane buffers: element `k` of every array is `[lane0, lane1]`.
+///
+/// Each lane has its own parameter cache entry, so the lanes may use different parameters.
+pub struct EvaluatorX2 {
+    kernel: Kernel,
+    inputs: Vec<Box<[[f64; 2]]>>,
+    outputs: Vec<Box<[[f64; 2]]>>,
+    cache: Box<[[f64; 2]]>,
+    stale: bool,
+}
+
+impl EvaluatorX2 {
+    /// The kernel evaluated.
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    /// Input array `i` (panics if out of range).
+    pub fn input(&self, i: usize) -> &[[f64; 2]] {
+        &self.inputs[i]
+    }
+
+    /// Input array `i` for writing (panics if out of range); marks the cache stale if constant.
+    pub fn input_mut(&mut self, i: usize) -> &mut [[f64; 2]] {
+        self.stale |= self.kernel.inner.ir.inputs()[i].constant;
+        &mut self.inputs[i]
+    }
+
+    /// Copies `values` into lane `lane` (0 or 1) of input array `i`, checking the length.
+    pub fn set_lane(&mut self, lane: usize, i: usize, values: &[f64]) -> Result<()> {
+        let d = &self.kernel.inner.ir.inputs()[i];
+        if values.len() != d.len {
+            return Err(JitError::ArrayLength {
+                array: d.name.clone(),
+                expected: d.len,
+                got: values.len(),
+            });
+        }
+        for (slot, &x) in self.input_mut(i).iter_mut().zip(values) {
+            slot[lane] = x;
+        }
+        Ok(())
+    }
+
+    /// Output array `j` as of the last run (panics if out of range).
+    pub fn output(&self, j: usize) -> &[[f64; 2]] {
+        &self.outputs[j]
+    }
+
+    /// Evaluates both lanes (the prelude first if a parameter array changed).
+    pub fn run(&mut self) {
+        let k = &self.kernel.inner;
+        let main = k.main_x2.expect("constructed only with an x2 variant");
+        let prelude = if self.stale { k.prelude_x2 } else { None };
+        self.stale = false;
+        let ins = self.inputs.iter().map(|a| a.as_ptr());
+        let outs = self.outputs.iter_mut().map(|a| a.as_mut_ptr());
+        // SAFETY: as for `Evaluator::run`, in the two-lane layout ([f64; 2] per element).
+        unsafe { run(prelude, main, ins, &mut self.cache, outs) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assert_send_sync<T: Send + Sync>() {}
+    fn assert_send<T: Send>() {}
+
+    #[test]
+    fn handles_are_thread_safe() {
+        assert_send_sync::<Kernel>();
+        assert_send::<Evaluator>();
+        assert_send::<EvaluatorX2>();
+    }
+}

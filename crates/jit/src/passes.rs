@@ -1,0 +1,169 @@
+//! Whole-function passes: dead-value removal, folding of leftover negations, `sin`/`cos` pairing.
+
+use sinew_sym::FxHashMap;
+
+use crate::ir::{F64, Function, Inst, Value};
+use crate::op::{BinaryOp, MathFn, UnaryOp};
+use crate::rewrite::Builder;
+
+/// Removes instructions no output depends on and renumbers densely (order preserved).
+///
+/// A `sincos` whose cosine is dead becomes a `sin` call, one whose sine is dead a `cos` call.
+pub(crate) fn dce(f: &Function) -> Function {
+    let n = f.insts.len();
+    let mut live = vec![false; n];
+    for r in f.results.iter().flatten() {
+        live[r.index()] = true;
+    }
+    for i in (0..n).rev() {
+        if !live[i] {
+            continue;
+        }
+        match f.insts[i] {
+            // The projection needs the sincos' argument, not the sine itself.
+            Inst::CosOf(s) => match f.insts[s.index()] {
+                Inst::SinCos(x) => live[x.index()] = true,
+                _ => unreachable!("cos.of must follow a sincos"),
+            },
+            inst => inst.for_each_arg(|a| live[a.index()] = true),
+        }
+    }
+    let mut b = Builder::new();
+    let mut map: Vec<Option<Value>> = vec![None; n];
+    let m = |map: &[Option<Value>], v: Value| map[v.index()].expect("argument is live");
+    let mut i = 0;
+    while i < n {
+        match f.insts[i] {
+            Inst::SinCos(x) => {
+                let (sin_live, cos_live) = (live[i], live[i + 1]);
+                let x = if sin_live || cos_live { m(&map, x) } else { x };
+                match (sin_live, cos_live) {
+                    (true, true) => {
+                        let s = b.push_unique(Inst::SinCos(x));
+                        map[i] = Some(s);
+                        map[i + 1] = Some(b.push_unique(Inst::CosOf(s)));
+                    }
+                    (true, false) => map[i] = Some(b.push(Inst::Call(MathFn::Sin, x))),
+                    (false, true) => map[i + 1] = Some(b.push(Inst::Call(MathFn::Cos, x))),
+                    (false, false) => {}
+                }
+                i += 2;
+                continue;
+            }
+            inst if live[i] => {
+                let inst = inst.map_args(|a| m(&map, a));
+                map[i] = Some(b.push(inst));
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    finish(f, b, |v| m(&map, v))
+}
+
+fn finish(f: &Function, b: Builder, remap: impl Fn(Value) -> Value) -> Function {
+    Function {
+        name: f.name.clone(),
+        inputs: f.inputs.clone(),
+        outputs: f.outputs.clone(),
+        results: f
+            .results
+            .iter()
+            .map(|r| r.iter().map(|&v| remap(v)).collect())
+            .collect(),
+        insts: b.finish(),
+    }
+}
+
+fn use_counts(f: &Function) -> Vec<u32> {
+    let mut uses = vec![0u32; f.insts.len()];
+    for inst in &f.insts {
+        inst.for_each_arg(|a| uses[a.index()] += 1);
+    }
+    for r in f.results.iter().flatten() {
+        uses[r.index()] += 1;
+    }
+    uses
+}
+
+/// `-(c·y) → (-c)·y`, `-(c/y) → (-c)/y` and `-(y/c) → y/(-c)` for a constant `c` when the product
+/// or quotient has no other use: a negation no sum absorbed costs nothing then. Exact.
+/// Leaves the replaced product dead (run [`dce`] after).
+pub(crate) fn fold_negations(f: &Function) -> Function {
+    let uses = use_counts(f);
+    let mut b = Builder::new();
+    let mut map: Vec<Value> = Vec::with_capacity(f.insts.len());
+    let konst = |v: Value| match f.insts[v.index()] {
+        Inst::Const(F64(c)) => Some(c),
+        _ => None,
+    };
+    for inst in &f.insts {
+        let mut new = inst.map_args(|a| map[a.index()]);
+        if let Inst::Unary(UnaryOp::Neg, m) = *inst
+            && uses[m.index()] == 1
+            && let Inst::Binary(op @ (BinaryOp::Mul | BinaryOp::Div), x, y) = f.insts[m.index()]
+        {
+            let folded = match (konst(x), konst(y)) {
+                (Some(c), _) => Some((b.constant(-c), map[y.index()], true)),
+                (None, Some(c)) => Some((b.constant(-c), map[x.index()], false)),
+                _ => None,
+            };
+            if let Some((c, other, const_first)) = folded {
+                new = match (op, const_first) {
+                    (BinaryOp::Div, false) => Inst::Binary(op, other, c),
+                    (BinaryOp::Div, true) => Inst::Binary(op, c, other),
+                    _ if other < c => Inst::Binary(op, other, c),
+                    _ => Inst::Binary(op, c, other),
+                };
+            }
+        }
+        map.push(b.push(new));
+    }
+    finish(f, b, |v| map[v.index()])
+}
+
+/// Merges `sin x` and `cos x` of the same `x` into one `sincos x`, placed where the first of the two
+/// was. Run after [`dce`] (both calls must be live).
+pub(crate) fn merge_sincos(f: &Function) -> Function {
+    let mut sin_of: FxHashMap<Value, usize> = FxHashMap::default();
+    let mut cos_of: FxHashMap<Value, usize> = FxHashMap::default();
+    for (i, inst) in f.insts.iter().enumerate() {
+        match *inst {
+            Inst::Call(MathFn::Sin, x) => {
+                sin_of.insert(x, i);
+            }
+            Inst::Call(MathFn::Cos, x) => {
+                cos_of.insert(x, i);
+            }
+            _ => {}
+        }
+    }
+    if !sin_of.keys().any(|x| cos_of.contains_key(x)) {
+        return f.clone();
+    }
+    let mut b = Builder::new();
+    let mut map: Vec<Option<Value>> = vec![None; f.insts.len()];
+    for (i, inst) in f.insts.iter().enumerate() {
+        if map[i].is_some() {
+            continue; // the second half of a pair, already defined
+        }
+        let pair = match *inst {
+            Inst::Call(MathFn::Sin, x) => cos_of.get(&x).map(|&c| (x, i, c)),
+            Inst::Call(MathFn::Cos, x) => sin_of.get(&x).map(|&s| (x, s, i)),
+            _ => None,
+        };
+        match pair {
+            Some((x, si, ci)) => {
+                let x = map[x.index()].expect("defined earlier");
+                let s = b.push_unique(Inst::SinCos(x));
+                map[si] = Some(s);
+                map[ci] = Some(b.push_unique(Inst::CosOf(s)));
+            }
+            None => {
+                let new = inst.map_args(|a| map[a.index()].expect("defined earlier"));
+                map[i] = Some(b.push(new));
+            }
+        }
+    }
+    finish(f, b, |v| map[v.index()].expect("defined"))
+}
