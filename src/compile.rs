@@ -1,0 +1,147 @@
+//! From a symbolic model to compiled kernels: `(M, F)` fused, outputs, the Jacobian of the explicit
+//! right-hand side, and the planned solve `M ẋ = F`.
+//!
+//! Kernel arrays, in call order: `t` (the time, 1), `x` (states, n), `r` (inputs, m), `p`
+//! (parameters, k; everything depending only on `p` is hoisted into the kernel's prelude), and for
+//! the Jacobian kernel `v` (a direction, n).
+
+use std::time::Instant;
+
+use sinew_jit::{Kernel, KernelSpec, OpCounts};
+use sinew_sym::{Expr, Node};
+
+use crate::error::Error;
+use crate::linsolve::MassSolver;
+use crate::model::OdeModel;
+
+/// A model compiled to native kernels, ready to simulate from many threads.
+pub struct CompiledModel {
+    /// State names, in order.
+    pub state_names: Vec<String>,
+    /// Input names.
+    pub input_names: Vec<String>,
+    /// Parameter names.
+    pub parameter_names: Vec<String>,
+    /// Output names, in the order of the outputs kernel.
+    pub output_names: Vec<String>,
+    /// Default parameter values.
+    pub parameter_values: Vec<f64>,
+    /// Default initial state.
+    pub initial_state: Vec<f64>,
+    /// `t, x, r, p → M (n·n, row-major), F (n)`.
+    pub mass_forcing: Kernel,
+    /// `t, x, r, p → outputs`.
+    pub outputs: Kernel,
+    /// `t, x, r, p, v → ∂(F − M v)/∂x` (n·n, row-major): with `v = ẋ`, `M⁻¹` times it is the
+    /// Jacobian of the explicit right-hand side.
+    pub jacobian: Kernel,
+    /// `t, x, r, p → holonomic residuals, velocity-constraint residuals`.
+    pub constraints: Kernel,
+    /// Number of holonomic constraints (the first outputs of `constraints`).
+    pub n_holonomic: usize,
+    /// The planned solve of `M ẋ = F`.
+    pub mass_solver: MassSolver,
+    /// IR operation counts of the `(M, F)` kernel.
+    pub mass_forcing_ops: OpCounts,
+    /// Seconds spent lowering (building the specs and the symbolic Jacobian included).
+    pub lower_s: f64,
+    /// Seconds spent compiling.
+    pub compile_s: f64,
+}
+
+fn spec(name: &str, model: &OdeModel) -> KernelSpec {
+    KernelSpec::new(name)
+        .input("t", [model.time])
+        .input("x", model.states.iter().copied())
+        .input("r", model.inputs.iter().copied())
+        .params("p", model.parameters.iter().copied())
+}
+
+impl CompiledModel {
+    /// Compiles every kernel of `model`.
+    pub fn new(model: &OdeModel) -> Result<CompiledModel, Error> {
+        let a = &model.arena;
+        let n = model.n_states();
+        let start = Instant::now();
+        let flat_m: Vec<Expr> = model.mass_matrix.iter().flatten().copied().collect();
+        let pattern: Vec<bool> = flat_m
+            .iter()
+            .map(|&e| !matches!(a.node(e), Node::Num(c) if c.is_zero()))
+            .collect();
+        let mass_solver = MassSolver::new(n, &pattern).map_err(|s| Error::SingularMass {
+            row: s.row,
+            detail: "the row has no nonzero entry".into(),
+        })?;
+        let mf = spec("mass_forcing", model)
+            .output("m", flat_m.iter().copied())
+            .output("f", model.forcing.iter().copied());
+        let outs = spec("outputs", model).output("y", model.outputs.iter().map(|(_, e)| *e));
+        let cons = spec("constraints", model).output(
+            "g",
+            model
+                .holonomic
+                .iter()
+                .chain(&model.velocity_constraints)
+                .copied(),
+        );
+        // Residual R(x, v) = F − M v; its x-derivative, with v an independent direction.
+        let v: Vec<Expr> = (0..n).map(|i| a.symbol(&format!("__sinew_v{i}"))).collect();
+        let residual: Vec<Expr> = (0..n)
+            .map(|i| {
+                let mv = a.sum((0..n).map(|j| a.mul(model.mass_matrix[i][j], v[j])));
+                a.sub(model.forcing[i], mv)
+            })
+            .collect();
+        let mut jac = Vec::with_capacity(n * n);
+        let cols: Vec<Vec<Expr>> = model
+            .states
+            .iter()
+            .map(|&s| a.diff_many(&residual, s))
+            .collect::<Result<_, _>>()?;
+        for i in 0..n {
+            for col in &cols {
+                jac.push(col[i]);
+            }
+        }
+        let js = spec("jacobian", model).input("v", v).output("j", jac);
+        let lower_s = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        let mass_forcing = Kernel::compile(a, &mf)?;
+        let outputs = Kernel::compile(a, &outs)?;
+        let jacobian = Kernel::compile(a, &js)?;
+        let constraints = Kernel::compile(a, &cons)?;
+        let compile_s = start.elapsed().as_secs_f64();
+        Ok(CompiledModel {
+            state_names: model.state_names.clone(),
+            input_names: model.input_names.clone(),
+            parameter_names: model.parameter_names.clone(),
+            output_names: model.outputs.iter().map(|(k, _)| k.clone()).collect(),
+            parameter_values: model.parameter_values.clone(),
+            initial_state: model.initial_state.clone(),
+            mass_forcing_ops: mass_forcing.ir().op_counts(),
+            mass_forcing,
+            outputs,
+            jacobian,
+            constraints,
+            n_holonomic: model.holonomic.len(),
+            mass_solver,
+            lower_s,
+            compile_s,
+        })
+    }
+
+    /// Number of states.
+    pub fn n_states(&self) -> usize {
+        self.state_names.len()
+    }
+
+    /// Number of inputs.
+    pub fn n_inputs(&self) -> usize {
+        self.input_names.len()
+    }
+
+    /// Number of parameters.
+    pub fn n_parameters(&self) -> usize {
+        self.parameter_names.len()
+    }
+}

@@ -1,0 +1,306 @@
+//! Simulation: a compiled model, a scenario and solver options in; a trajectory out.
+//!
+//! The integrator sees the explicit system `ẋ = M⁻¹F` (the planned solve of [`MassSolver`]) with
+//! the exact Jacobian `M⁻¹ ∂(F − M v)/∂x |_{v = ẋ}` from the Jacobian kernel. Piecewise-constant
+//! inputs switch exactly at their breaks: the breaks are the integrator's stop times and the inputs
+//! change when it enters a segment, so no step straddles a discontinuity.
+
+use std::time::Instant;
+
+use sinew_jit::Evaluator;
+use sinew_ode::{Method, Options, Solver, System};
+
+use crate::compile::CompiledModel;
+use crate::error::Error;
+use crate::import::{InputSchedule, Scenario};
+use crate::linsolve::MassSolver;
+use crate::trajectory::Trajectory;
+
+/// Integrator choice and tolerances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimOptions {
+    /// The method.
+    pub method: Method,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Step limit (accepted plus rejected).
+    pub max_steps: usize,
+}
+
+impl Default for SimOptions {
+    /// DOP853 at `rtol = 1e-6`, `atol = 1e-8`: on the tutorial model this is the fastest setting
+    /// whose error against the tight reference is below 1e-5 in every state.
+    fn default() -> Self {
+        SimOptions {
+            method: Method::Dop853,
+            rtol: 1e-6,
+            atol: 1e-8,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+/// The explicit system the integrator sees.
+pub struct ModelSystem<'a> {
+    model: &'a CompiledModel,
+    schedule: InputSchedule,
+    mf: Evaluator,
+    jac: Evaluator,
+    solver: MassSolver,
+    xdot: Vec<f64>,
+    /// The first failure seen inside `rhs` (a singular `M`), with its time.
+    failure: Option<(usize, f64)>,
+}
+
+impl<'a> ModelSystem<'a> {
+    /// A system for `model` at parameters `p` with inputs `schedule`.
+    pub fn new(model: &'a CompiledModel, p: &[f64], schedule: InputSchedule) -> ModelSystem<'a> {
+        let mut mf = model.mass_forcing.evaluator();
+        mf.input_mut(3).copy_from_slice(p);
+        let mut jac = model.jacobian.evaluator();
+        jac.input_mut(3).copy_from_slice(p);
+        let r0 = schedule.value_at(f64::NEG_INFINITY).to_vec();
+        mf.input_mut(2).copy_from_slice(&r0);
+        jac.input_mut(2).copy_from_slice(&r0);
+        ModelSystem {
+            model,
+            schedule,
+            mf,
+            jac,
+            solver: model.mass_solver.clone(),
+            xdot: vec![0.0; model.n_states()],
+            failure: None,
+        }
+    }
+
+    /// Sets the inputs in force at `t`.
+    fn set_inputs(&mut self, t: f64) {
+        let r = self.schedule.value_at(t);
+        self.mf.input_mut(2).copy_from_slice(r);
+        self.jac.input_mut(2).copy_from_slice(r);
+    }
+
+    /// `ẋ` at `(t, x)` into `dx`; on a singular `M`, `dx` is NaN and the failure is recorded.
+    fn eval_rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> bool {
+        self.mf.input_mut(0)[0] = t;
+        self.mf.input_mut(1).copy_from_slice(x);
+        self.mf.run();
+        let (m, f) = (self.mf.output(0), self.mf.output(1));
+        match self.solver.solve(m, f, dx) {
+            Ok(()) => true,
+            Err(s) => {
+                self.failure.get_or_insert((s.row, t));
+                dx.fill(f64::NAN);
+                false
+            }
+        }
+    }
+}
+
+impl System for ModelSystem<'_> {
+    fn dim(&self) -> usize {
+        self.model.n_states()
+    }
+
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        self.eval_rhs(t, x, dx);
+    }
+
+    fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
+        let n = self.model.n_states();
+        let mut xdot = std::mem::take(&mut self.xdot);
+        let ok = self.eval_rhs(t, x, &mut xdot);
+        if ok {
+            self.jac.input_mut(0)[0] = t;
+            self.jac.input_mut(1).copy_from_slice(x);
+            self.jac.input_mut(4).copy_from_slice(&xdot);
+            self.jac.run();
+            // Column j of J solves M J[:, j] = R[:, j]; M is still in the (M, F) evaluator.
+            let r = self.jac.output(0);
+            let m = self.mf.output(0);
+            let mut col = vec![0.0; n];
+            let mut sol = vec![0.0; n];
+            for j in 0..n {
+                for i in 0..n {
+                    col[i] = r[i * n + j];
+                }
+                if self.solver.solve(m, &col, &mut sol).is_err() {
+                    jac.fill(f64::NAN);
+                    break;
+                }
+                for i in 0..n {
+                    jac[i * n + j] = sol[i];
+                }
+            }
+        } else {
+            jac.fill(f64::NAN);
+        }
+        self.xdot = xdot;
+        true
+    }
+
+    fn enter_segment(&mut self, _index: usize, t: f64) {
+        self.set_inputs(t);
+    }
+}
+
+/// The values a scenario resolves to against a model's defaults.
+struct Resolved {
+    t0: f64,
+    t1: f64,
+    x0: Vec<f64>,
+    p: Vec<f64>,
+    schedule: InputSchedule,
+    t_eval: Option<Vec<f64>>,
+}
+
+fn check_vec(what: &str, v: &[f64], n: usize) -> Result<(), Error> {
+    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+        return Err(Error::Shape {
+            what: what.into(),
+            expected: n,
+            got: v.len(),
+        });
+    }
+    Ok(())
+}
+
+fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
+    let [t0, t1] = sc
+        .t_span
+        .ok_or_else(|| Error::Scenario("no t_span (give one in the scenario or --t-end)".into()))?;
+    if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
+        return Err(Error::Scenario(format!(
+            "t_span [{t0}, {t1}] must be finite and increasing"
+        )));
+    }
+    let x0 = sc
+        .initial_state
+        .clone()
+        .unwrap_or_else(|| model.initial_state.clone());
+    check_vec("initial_state", &x0, model.n_states())?;
+    let p = sc
+        .parameter_values
+        .clone()
+        .unwrap_or_else(|| model.parameter_values.clone());
+    check_vec("parameter_values", &p, model.n_parameters())?;
+    let schedule = sc
+        .input_schedule
+        .clone()
+        .unwrap_or_else(|| InputSchedule::constant(vec![0.0; model.n_inputs()]));
+    schedule.validate(model.n_inputs(), "input_schedule")?;
+    if let Some(te) = &sc.t_eval {
+        if te.iter().any(|&t| !(t >= t0 && t <= t1)) || te.windows(2).any(|w| w[1] < w[0]) {
+            return Err(Error::Scenario(
+                "t_eval must be nondecreasing and inside t_span".into(),
+            ));
+        }
+    }
+    Ok(Resolved {
+        t0,
+        t1,
+        x0,
+        p,
+        schedule,
+        t_eval: sc.t_eval.clone(),
+    })
+}
+
+/// Simulates `scenario` (missing fields: the model's defaults, inputs zero). Samples at `t_eval` if
+/// given, else at every accepted step. On failure, [`Error::Integration`] carries the partial
+/// trajectory.
+pub fn simulate(
+    model: &CompiledModel,
+    scenario: &Scenario,
+    opts: &SimOptions,
+) -> Result<Trajectory, Error> {
+    let rs = resolve(model, scenario)?;
+    let mut solver = Solver::new(model.n_states());
+    simulate_with(model, &rs, opts, &mut solver)
+}
+
+fn simulate_with(
+    model: &CompiledModel,
+    rs: &Resolved,
+    opts: &SimOptions,
+    solver: &mut Solver,
+) -> Result<Trajectory, Error> {
+    let mut sys = ModelSystem::new(model, &rs.p, rs.schedule.clone());
+    let mut options = Options::new(opts.method)
+        .rtol(opts.rtol)
+        .atol(opts.atol)
+        .max_steps(opts.max_steps)
+        .tstops(stops_within(&rs.schedule, rs.t0, rs.t1));
+    options = match &rs.t_eval {
+        Some(te) => options.t_eval(te.clone()),
+        None => options.every_step(true),
+    };
+    let start = Instant::now();
+    let result = solver.solve(&mut sys, rs.t0, rs.t1, &rs.x0, &options);
+    let integrate_s = start.elapsed().as_secs_f64();
+    let (solution, failure) = match result {
+        Ok(s) => (s, None),
+        Err(f) => {
+            let msg = match sys.failure {
+                Some((row, t)) => format!(
+                    "singular mass matrix (row {row}) at t = {t}; integrator: {} (last accepted t = {}, x = {:?})",
+                    f.error, f.t, f.x
+                ),
+                None => format!("{} (last accepted t = {}, x = {:?})", f.error, f.t, f.x),
+            };
+            (*f.solution, Some(msg))
+        }
+    };
+    let mut traj = Trajectory {
+        state_names: model.state_names.clone(),
+        t: solution.t.clone(),
+        x: solution.states().map(<[f64]>::to_vec).collect(),
+        outputs: Vec::new(),
+        stats: solution.stats,
+        failure,
+        timing: Default::default(),
+    };
+    traj.timing.integrate_s = integrate_s;
+    traj.outputs = eval_outputs(model, &rs.p, &rs.schedule, &traj.t, &traj.x);
+    match traj.failure.clone() {
+        None => Ok(traj),
+        Some(message) => Err(Error::Integration {
+            message,
+            partial: Box::new(traj),
+        }),
+    }
+}
+
+/// The breaks strictly inside `(t0, t1)`.
+fn stops_within(s: &InputSchedule, t0: f64, t1: f64) -> Vec<f64> {
+    s.breaks
+        .iter()
+        .copied()
+        .filter(|&b| b > t0 && b < t1)
+        .collect()
+}
+
+/// Every named output at every sample.
+fn eval_outputs(
+    model: &CompiledModel,
+    p: &[f64],
+    schedule: &InputSchedule,
+    t: &[f64],
+    x: &[Vec<f64>],
+) -> Vec<(String, Vec<f64>)> {
+    let mut ev = model.outputs.evaluator();
+    ev.input_mut(3).copy_from_slice(p);
+    let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); model.output_names.len()];
+    for (ts, xs) in t.iter().zip(x) {
+        ev.input_mut(0)[0] = *ts;
+        ev.input_mut(1).copy_from_slice(xs);
+        ev.input_mut(2).copy_from_slice(schedule.value_at(*ts));
+        ev.run();
+        for (c, v) in cols.iter_mut().zip(ev.output(0)) {
+            c.push(*v);
+        }
+    }
+    model.output_names.iter().cloned().zip(cols).collect()
+}
