@@ -1,1 +1,62 @@
-//! placeholder
+//! # sinew-mech: multibody mechanics on the Sinew symbolic core
+//!
+//! The native counterpart of `sympy.physics.mechanics`: reference frames in an orientation tree,
+//! vectors and dyadics, points with velocities found along the position tree, rigid bodies and
+//! particles, loads, and [`KanesMethod`] producing SymPy's `mass_matrix_full` and `forcing_full` as
+//! expressions of a hash-consed [`sinew_sym::Arena`], in milliseconds.
+//!
+//! Names and semantics follow SymPy 1.14 so that a SymPy model translates line by line. Frames and
+//! points are `Copy` handles into a [`World`], which owns the arena; every method takes `&self`.
+//!
+//! ```
+//! use sinew_mech::{KanesMethod, Load, Particle, World};
+//! let w = World::new();
+//! let a = w.arena();
+//! let [q1, u1] = w.dynamicsymbols("q1, u1");
+//! let [m, l, g] = w.symbols("m, l, g");
+//! let [n, b] = w.frames("N, B");
+//! let [o, p] = w.points("O, P");
+//! b.orient_axis(n, q1, n.z())?;             // B.orient_axis(N, q1, N.z)
+//! b.set_ang_vel(n, u1 * n.z());             // B.set_ang_vel(N, u1*N.z)
+//! o.set_vel(n, w.zero());                   // O.set_vel(N, 0)
+//! p.set_pos(o, -(l * b.y()));               // P.set_pos(O, -l*B.y)
+//! p.v2pt_theory(o, n, b)?;                  // P.v2pt_theory(O, N, B)
+//! let bob = Particle::new("bob", p, m);
+//! let mut kane = KanesMethod::builder(n, [q1], [u1])
+//!     .kd_eqs([a.sub(u1, a.dt(q1))])        // kd_eqs=[u1 - q1.diff()]
+//!     .build()?;
+//! kane.kanes_equations(&[bob.into()], &[Load::force(p, -(a.mul(m, g) * n.y()))])?;
+//! let (mm, f) = (kane.mass_matrix_full()?, kane.forcing_full()?);
+//! // m l² u1' = −m g l sin q1
+//! let v = f.eval(|x| Some(if x == q1 { 0.5 } else { 1.0 }))?;
+//! assert!((v[1] + 0.5f64.sin()).abs() < 1e-15);
+//! assert_eq!(mm.shape(), (2, 2));
+//! # Ok::<(), sinew_mech::MechError>(())
+//! ```
+#![forbid(unsafe_code)]
+
+mod body;
+mod dyadic;
+mod error;
+mod frame;
+mod kane;
+mod loads;
+mod matrix;
+mod names;
+mod point;
+mod rotation;
+mod solve;
+mod vector;
+mod world;
+
+pub use body::{Body, Inertia, Particle, RigidBody, kinetic_energy};
+pub use dyadic::{Dyadic, inertia, inertia_of_point_mass, inertia_principal};
+pub use error::{MechError, Result};
+pub use frame::{AxisArg, Frame};
+pub use kane::{ConstraintSolver, KanesMethod, KanesMethodBuilder};
+pub use loads::{ForceTarget, Load, TorqueTarget, gravity};
+pub use matrix::Matrix;
+pub use names::parse_names;
+pub use point::Point;
+pub use vector::{Scalar, Vector};
+pub use world::World;
