@@ -1,0 +1,401 @@
+//! Random expressions over every function kind: the JIT (scalar and two-lane), the IR interpreter
+//! and `Arena::eval_many` agree.
+//!
+//! Bound: **0 ulp** (bit-identical, any NaN equal to any NaN). Every rewrite the lowering applies is
+//! exact in IEEE arithmetic — integer powers use the very multiplication order of `powi`, negations
+//! move only where the result is bit-identical (signed zeros included), sums and products keep the
+//! interpreter's left-to-right order — and the JIT calls the same Rust `f64` functions as the
+//! interpreter. Two documented exceptions are tested separately: integral *float* exponents
+//! (`x^3.0` as `x·x·x` vs `powf`, ≤ 5 ulp: at most three roundings in the chain plus `powf`'s own
+//! sub-ulp error), and the sign of a zero returned by `min`/`max` of `+0` and `-0`, which Rust's
+//! `f64::min`/`max` (the core's reference) leave unspecified while the JIT returns the IEEE
+//! 754-2019 `minimum`/`maximum`; a case that meets such a pair is compared JIT vs interpreter only.
+
+mod common;
+
+use common::{same, ulps};
+use proptest::prelude::*;
+use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec};
+use sinew_sym::{Arena, Cmp, Expr, Func, Func2, Node};
+
+/// A recipe for an expression, built into an arena inside the test.
+#[derive(Debug, Clone)]
+enum E {
+    Atom(usize),
+    Int(i64),
+    Rat(i64, i64),
+    Float(f64),
+    Add(Vec<E>),
+    Mul(Vec<E>),
+    Neg(Box<E>),
+    Sub(Box<E>, Box<E>),
+    Div(Box<E>, Box<E>),
+    PowI(Box<E>, i64),
+    PowQ(Box<E>, i64, i64),
+    PowF(Box<E>, f64),
+    PowE(Box<E>, Box<E>),
+    Func(usize, Box<E>),
+    Func2(usize, Box<E>, Box<E>),
+    SinCos(Box<E>),
+    Select(usize, Box<E>, Box<E>, Box<E>, Box<E>),
+}
+
+const N_ATOMS: usize = 6;
+
+fn recipe() -> impl Strategy<Value = E> {
+    let leaf = prop_oneof![
+        6 => (0..N_ATOMS).prop_map(E::Atom),
+        1 => (-5i64..=5).prop_map(E::Int),
+        1 => ((-7i64..=7), (1i64..=6)).prop_map(|(n, d)| E::Rat(n, d)),
+        1 => prop_oneof![Just(0.5), Just(-1.25), Just(1e-3), Just(3.0e5), Just(-0.0)].prop_map(E::Float),
+    ];
+    leaf.prop_recursive(5, 48, 4, |inner| {
+        let b = || inner.clone().prop_map(Box::new);
+        prop_oneof![
+            3 => prop::collection::vec(inner.clone(), 2..5).prop_map(E::Add),
+            3 => prop::collection::vec(inner.clone(), 2..5).prop_map(E::Mul),
+            1 => b().prop_map(E::Neg),
+            2 => (b(), b()).prop_map(|(x, y)| E::Sub(x, y)),
+            2 => (b(), b()).prop_map(|(x, y)| E::Div(x, y)),
+            2 => (b(), prop_oneof![-9i64..=9, Just(31), Just(-17), Just(1 << 20)])
+                .prop_map(|(x, n)| E::PowI(x, n)),
+            1 => (b(), prop_oneof![Just((1, 2)), Just((-1, 2)), Just((3, 2)), Just((-2, 3))])
+                .prop_map(|(x, (n, d))| E::PowQ(x, n, d)),
+            1 => (b(), prop_oneof![Just(0.3), Just(2.5), Just(-1.5), Just(7.0), Just(-6.0)])
+                .prop_map(|(x, f)| E::PowF(x, f)),
+            1 => (b(), b()).prop_map(|(x, y)| E::PowE(x, y)),
+            4 => ((0..Func::ALL.len()), b()).prop_map(|(f, x)| E::Func(f, x)),
+            2 => ((0..3usize), b(), b()).prop_map(|(f, x, y)| E::Func2(f, x, y)),
+            1 => b().prop_map(E::SinCos),
+            1 => ((0..4usize), b(), b(), b(), b())
+                .prop_map(|(c, l, r, t, o)| E::Select(c, l, r, t, o)),
+        ]
+    })
+}
+
+struct Atoms {
+    all: [Expr; N_ATOMS],
+}
+
+impl Atoms {
+    fn new(a: &Arena) -> Atoms {
+        Atoms {
+            all: [
+                a.time(),
+                a.dynamic("q0"),
+                a.dynamic("q1"),
+                a.dynamic_derivative("q0", 1),
+                a.symbol("m"),
+                a.symbol("l"),
+            ],
+        }
+    }
+
+    fn spec(&self, outs: &[Expr]) -> KernelSpec {
+        let x = &self.all;
+        KernelSpec::new("prop")
+            .input("t", [x[0]])
+            .input("x", [x[1], x[2], x[3]])
+            .params("p", [x[4], x[5]])
+            .output("y", outs.iter().copied())
+    }
+
+    /// Input arrays from 6 atom values.
+    fn arrays(v: &[f64; N_ATOMS]) -> [Vec<f64>; 3] {
+        [vec![v[0]], vec![v[1], v[2], v[3]], vec![v[4], v[5]]]
+    }
+}
+
+fn build(a: &Arena, at: &Atoms, e: &E) -> Expr {
+    let bx = |e: &E| build(a, at, e);
+    match e {
+        E::Atom(i) => at.all[*i],
+        E::Int(n) => a.int(*n),
+        E::Rat(n, d) => a.rational(*n, *d).unwrap(),
+        E::Float(x) => a.float(*x),
+        E::Add(xs) => a.sum(xs.iter().map(bx)),
+        E::Mul(xs) => a.product(xs.iter().map(bx)),
+        E::Neg(x) => a.neg(bx(x)),
+        E::Sub(x, y) => a.sub(bx(x), bx(y)),
+        E::Div(x, y) => a.div(bx(x), bx(y)),
+        E::PowI(x, n) => a.powi(bx(x), *n),
+        E::PowQ(x, n, d) => a.pow(bx(x), a.rational(*n, *d).unwrap()),
+        E::PowF(x, f) => a.pow(bx(x), a.float(*f)),
+        E::PowE(x, y) => a.pow(bx(x), bx(y)),
+        E::Func(f, x) => a.func(Func::ALL[*f], bx(x)),
+        E::Func2(f, x, y) => {
+            let f = [Func2::Atan2, Func2::Min, Func2::Max][*f];
+            a.func2(f, bx(x), bx(y))
+        }
+        E::SinCos(x) => {
+            let x = bx(x);
+            a.add(a.mul(a.sin(x), a.atom_free_two()), a.cos(x))
+        }
+        E::Select(c, l, r, t, o) => {
+            let c = [Cmp::Lt, Cmp::Le, Cmp::Gt, Cmp::Ge][*c];
+            a.select(c, bx(l), bx(r), bx(t), bx(o))
+        }
+    }
+}
+
+trait Two {
+    fn atom_free_two(&self) -> Expr;
+}
+impl Two for Arena {
+    fn atom_free_two(&self) -> Expr {
+        self.int(2)
+    }
+}
+
+fn value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        8 => -3.0f64..3.0,
+        2 => -1e3f64..1e3,
+        1 => prop_oneof![
+            Just(0.0), Just(-0.0), Just(1.0), Just(-1.0), Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY), Just(f64::NAN), Just(1e300), Just(-1e-300),
+            Just(5e-324), Just(f64::MAX), Just(0.5)
+        ],
+    ]
+}
+
+/// True if some `min`/`max` node of `roots` sees `+0` and `-0` (the reference's sign is
+/// unspecified there).
+fn signed_zero_min_max(a: &Arena, roots: &[Expr], v: &[f64; N_ATOMS], at: &Atoms) -> bool {
+    let mut args = Vec::new();
+    for e in a.reachable(roots) {
+        if let Node::Func2(Func2::Min | Func2::Max, x, y) = a.node(e) {
+            args.push(x);
+            args.push(y);
+        }
+    }
+    if args.is_empty() {
+        return false;
+    }
+    let vals = a
+        .eval_many(&args, |e| at.all.iter().position(|&x| x == e).map(|i| v[i]))
+        .unwrap();
+    vals.chunks(2)
+        .any(|p| p[0] == 0.0 && p[1] == 0.0 && p[0].to_bits() != p[1].to_bits())
+}
+
+fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> {
+    let a = Arena::new();
+    let at = Atoms::new(&a);
+    let roots: Vec<Expr> = recipes.iter().map(|r| build(&a, &at, r)).collect();
+    let spec = at.spec(&roots);
+    let ir = Ir::lower(&a, &spec).unwrap();
+    let k = Kernel::from_ir(
+        ir.clone(),
+        &CompileOptions {
+            x2: true,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
+    let n = roots.len();
+    let mut ev = k.evaluator();
+    let mut ev2 = k.evaluator_x2().unwrap();
+    for (pi, v) in points.iter().enumerate() {
+        let arrays = Atoms::arrays(v);
+        let ins: Vec<&[f64]> = arrays.iter().map(|x| x.as_slice()).collect();
+        let mut interp = vec![0.0; n];
+        ir.eval(&ins, &mut [&mut interp]).unwrap();
+        let mut jit = vec![0.0; n];
+        k.eval(&ins, &mut [&mut jit]).unwrap();
+        for (i, x) in arrays.iter().enumerate() {
+            ev.input_mut(i).copy_from_slice(x);
+        }
+        ev.run();
+        // Two lanes: this point in lane (pi % 2), the previous point in the other lane.
+        let other = &points[pi.saturating_sub(1)];
+        let other_arrays = Atoms::arrays(other);
+        for i in 0..3 {
+            ev2.set_lane(pi % 2, i, &arrays[i]).unwrap();
+            ev2.set_lane(1 - pi % 2, i, &other_arrays[i]).unwrap();
+        }
+        ev2.run();
+        let mut other_jit = vec![0.0; n];
+        let other_ins: Vec<&[f64]> = other_arrays.iter().map(|x| x.as_slice()).collect();
+        k.eval(&other_ins, &mut [&mut other_jit]).unwrap();
+        let reference = a
+            .eval_many(&roots, |e| {
+                at.all.iter().position(|&x| x == e).map(|i| v[i])
+            })
+            .unwrap();
+        let ambiguous = signed_zero_min_max(&a, &roots, v, &at);
+        for j in 0..n {
+            let ctx = || format!("output {j} at {v:?}\n{}\n{ir}", a.display(roots[j]));
+            prop_assert!(
+                same(jit[j], interp[j]),
+                "jit {} vs interp {}: {}",
+                jit[j],
+                interp[j],
+                ctx()
+            );
+            prop_assert!(same(ev.output(0)[j], jit[j]), "evaluator: {}", ctx());
+            prop_assert!(
+                same(ev2.output(0)[j][pi % 2], jit[j]),
+                "x2 lane: {} vs {}: {}",
+                ev2.output(0)[j][pi % 2],
+                jit[j],
+                ctx()
+            );
+            prop_assert!(
+                same(ev2.output(0)[j][1 - pi % 2], other_jit[j]),
+                "x2 other lane: {}",
+                ctx()
+            );
+            if !ambiguous {
+                prop_assert!(
+                    same(interp[j], reference[j]),
+                    "interp {} vs eval_many {} ({} ulp): {}",
+                    interp[j],
+                    reference[j],
+                    ulps(interp[j], reference[j]),
+                    ctx()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn jit_interpreter_and_reference_agree_bit_for_bit(
+        recipes in prop::collection::vec(recipe(), 1..4),
+        points in prop::collection::vec(prop::array::uniform6(value()), 1..6),
+    ) {
+        check(&recipes, &points)?;
+    }
+
+    /// `e^k.0` for integral `|k| ≤ 4` is a multiplication chain: ≤ 5 ulp from `powf`.
+    #[test]
+    fn integral_float_exponents_stay_within_five_ulp(
+        base in recipe(),
+        k in prop_oneof![Just(2.0), Just(3.0), Just(4.0), Just(-1.0), Just(-2.0), Just(-3.0), Just(-4.0)],
+        points in prop::collection::vec(prop::array::uniform6(value()), 1..6),
+    ) {
+        let a = Arena::new();
+        let at = Atoms::new(&a);
+        let b = build(&a, &at, &base);
+        let root = a.pow(b, a.float(k));
+        let spec = at.spec(&[root, b]);
+        let ir = Ir::lower(&a, &spec).unwrap();
+        prop_assert_eq!(ir.op_counts().by_name("pow"), Ir::lower(&a, &at.spec(&[b])).unwrap().op_counts().by_name("pow"));
+        let kern = Kernel::from_ir(ir, &CompileOptions::default()).unwrap();
+        for v in &points {
+            let arrays = Atoms::arrays(v);
+            let ins: Vec<&[f64]> = arrays.iter().map(|x| x.as_slice()).collect();
+            let mut y = [0.0; 2];
+            kern.eval(&ins, &mut [&mut y]).unwrap();
+            let r = a.eval_many(&[root, b], |e| at.all.iter().position(|&x| x == e).map(|i| v[i])).unwrap();
+            prop_assert!(same(y[1], r[1]));
+            let base_v = r[1];
+            // Where the chain over- or underflows differently from powf, both are extreme values;
+            // compare only where the exact result is a normal double.
+            let exact = base_v.powf(k);
+            if exact.is_finite() && exact.abs() >= f64::MIN_POSITIVE && y[0].is_finite() {
+                prop_assert!(ulps(y[0], r[0]) <= 5, "{} vs {} ({} ulp) for {}^{}", y[0], r[0], ulps(y[0], r[0]), base_v, k);
+            } else {
+                prop_assert_eq!(y[0].is_nan(), r[0].is_nan());
+            }
+        }
+    }
+}
+
+#[test]
+fn edge_values_propagate_like_the_reference() {
+    // Every function at NaN, ±inf, ±0 and out-of-domain points.
+    let a = Arena::new();
+    let at = Atoms::new(&a);
+    let x = at.all[1];
+    let mut roots: Vec<Expr> = Func::ALL.iter().map(|&f| a.func(f, x)).collect();
+    roots.extend([
+        a.atan2(x, at.all[2]),
+        a.min(x, at.all[2]),
+        a.max(x, at.all[2]),
+        a.pow(x, at.all[2]),
+        a.powi(x, -3),
+        a.sqrt(x),
+        a.pow(x, a.rational(-1, 2).unwrap()),
+        a.select(Cmp::Lt, x, at.all[2], a.int(1), a.int(2)),
+    ]);
+    let specials = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        2.0,
+        -2.0,
+        0.5,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        1e308,
+        -1e-310,
+    ];
+    let mut points = Vec::new();
+    for &s in &specials {
+        for &t in &specials {
+            points.push([0.0, s, t, 0.0, 1.0, 1.0]);
+        }
+    }
+    let recipes_free = check_roots(&a, &at, &roots, &points);
+    assert!(recipes_free > 0);
+}
+
+fn check_roots(a: &Arena, at: &Atoms, roots: &[Expr], points: &[[f64; N_ATOMS]]) -> usize {
+    let k = Kernel::compile(a, &at.spec(roots)).unwrap();
+    let mut checked = 0;
+    for v in points {
+        let arrays = Atoms::arrays(v);
+        let ins: Vec<&[f64]> = arrays.iter().map(|x| x.as_slice()).collect();
+        let mut y = vec![0.0; roots.len()];
+        k.eval(&ins, &mut [&mut y]).unwrap();
+        let r = a
+            .eval_many(roots, |e| at.all.iter().position(|&x| x == e).map(|i| v[i]))
+            .unwrap();
+        for j in 0..roots.len() {
+            let is_min_max = matches!(a.node(roots[j]), Node::Func2(Func2::Min | Func2::Max, ..));
+            if is_min_max && v[1] == 0.0 && v[2] == 0.0 {
+                // IEEE minimum/maximum: -0 < +0.
+                let want = if matches!(a.node(roots[j]), Node::Func2(Func2::Min, ..)) {
+                    v[1].min(v[2])
+                        .copysign(if v[1].is_sign_negative() || v[2].is_sign_negative() {
+                            -1.0
+                        } else {
+                            1.0
+                        })
+                } else {
+                    v[1].max(v[2])
+                        .copysign(if v[1].is_sign_positive() || v[2].is_sign_positive() {
+                            1.0
+                        } else {
+                            -1.0
+                        })
+                };
+                assert!(
+                    same(y[j], want),
+                    "{} at {v:?}: {} vs {}",
+                    a.display(roots[j]),
+                    y[j],
+                    want
+                );
+                continue;
+            }
+            assert!(
+                same(y[j], r[j]),
+                "{} at {v:?}: jit {} vs reference {}",
+                a.display(roots[j]),
+                y[j],
+                r[j]
+            );
+            checked += 1;
+        }
+    }
+    checked
+}
