@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""SciPy reference timings for the work-precision table of sinew-ode.
+
+Times scipy.integrate.solve_ivp with Radau and BDF on the same Test Set
+problems, tolerances, exact Jacobians and scoring (mixed-error significant
+correct digits, scd = -log10(max_i |y_i - ref_i| / (atol/rtol + |ref_i|)))
+as benches/work_precision.rs.
+
+Run: python3 crates/ode/benches/scipy_reference.py   (needs numpy, scipy)
+"""
+
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+
+def hires(t, y):
+    f = np.empty(8)
+    f[0] = -1.71 * y[0] + 0.43 * y[1] + 8.32 * y[2] + 0.0007
+    f[1] = 1.71 * y[0] - 8.75 * y[1]
+    f[2] = -10.03 * y[2] + 0.43 * y[3] + 0.035 * y[4]
+    f[3] = 8.32 * y[1] + 1.71 * y[2] - 1.12 * y[3]
+    f[4] = -1.745 * y[4] + 0.43 * y[5] + 0.43 * y[6]
+    f[5] = -280.0 * y[5] * y[7] + 0.69 * y[3] + 1.71 * y[4] - 0.43 * y[5] + 0.69 * y[6]
+    f[6] = 280.0 * y[5] * y[7] - 1.81 * y[6]
+    f[7] = -f[6]
+    return f
+
+
+def hires_jac(t, y):
+    j = np.zeros((8, 8))
+    j[0, 0:3] = [-1.71, 0.43, 8.32]
+    j[1, 0:2] = [1.71, -8.75]
+    j[2, 2:5] = [-10.03, 0.43, 0.035]
+    j[3, 1:4] = [8.32, 1.71, -1.12]
+    j[4, 4:7] = [-1.745, 0.43, 0.43]
+    j[5, 3:8] = [0.69, 1.71, -0.43 - 280.0 * y[7], 0.69, -280.0 * y[5]]
+    j[6, 5:8] = [280.0 * y[7], -1.81, 280.0 * y[5]]
+    j[7, 5:8] = [-280.0 * y[7], 1.81, -280.0 * y[5]]
+    return j
+
+
+def rober(t, y):
+    a = -0.04 * y[0] + 1e4 * y[1] * y[2]
+    c = 3e7 * y[1] * y[1]
+    return np.array([a, -a - c, c])
+
+
+def rober_jac(t, y):
+    return np.array(
+        [
+            [-0.04, 1e4 * y[2], 1e4 * y[1]],
+            [0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1]],
+            [0.0, 6e7 * y[1], 0.0],
+        ]
+    )
+
+
+EPS = 1e-6
+
+
+def vdpol(t, y):
+    return np.array([y[1], ((1.0 - y[0] ** 2) * y[1] - y[0]) / EPS])
+
+
+def vdpol_jac(t, y):
+    return np.array([[0.0, 1.0], [(-2.0 * y[0] * y[1] - 1.0) / EPS, (1.0 - y[0] ** 2) / EPS]])
+
+
+PROBLEMS = [
+    # name, f, jac, t1, y0, reference (Test Set solut), atol/rtol ratio
+    (
+        "hires",
+        hires,
+        hires_jac,
+        321.8122,
+        [1.0, 0, 0, 0, 0, 0, 0, 0.0057],
+        [
+            0.7371312573325668e-3,
+            0.1442485726316185e-3,
+            0.5888729740967575e-4,
+            0.1175651343283149e-2,
+            0.2386356198831331e-2,
+            0.6238968252742796e-2,
+            0.2849998395185769e-2,
+            0.2850001604814231e-2,
+        ],
+        1e-4,
+    ),
+    (
+        "rober",
+        rober,
+        rober_jac,
+        1e11,
+        [1.0, 0.0, 0.0],
+        [0.2083340149701255e-7, 0.8333360770334713e-13, 0.9999999791665050],
+        1e-10,
+    ),
+    ("vdpol", vdpol, vdpol_jac, 2.0, [2.0, 0.0], [0.1706167732170483e1, -0.8928097010247975], 1.0),
+]
+
+
+def scd(y, ref, ratio):
+    y, ref = np.asarray(y), np.asarray(ref)
+    return -np.log10(np.max(np.abs(y - ref) / (ratio + np.abs(ref))))
+
+
+def main():
+    print("| problem | method | rtol | scd | nfev | njev | nlu | time |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, f, jac, t1, y0, ref, ratio in PROBLEMS:
+        for method in ["Radau", "BDF"]:
+            for rtol in [1e-6, 1e-8]:
+                kw = dict(method=method, rtol=rtol, atol=rtol * ratio, jac=jac, t_eval=[t1])
+                sol = solve_ivp(f, (0.0, t1), y0, **kw)
+                reps = 3
+                best = float("inf")
+                for _ in range(reps):
+                    t0 = time.perf_counter()
+                    solve_ivp(f, (0.0, t1), y0, **kw)
+                    best = min(best, time.perf_counter() - t0)
+                d = scd(sol.y[:, -1], ref, ratio) if sol.success else float("nan")
+                print(
+                    f"| {name} | scipy {method} | {rtol:.0e} | {d:.2f} | "
+                    f"{sol.nfev} | {sol.njev} | {sol.nlu} | {best * 1e3:.1f} ms |"
+                )
+
+
+if __name__ == "__main__":
+    main()
