@@ -80,6 +80,21 @@ impl<'w> RigidBody<'w> {
         RigidBody::new(name, masscenter, frame, mass, Inertia::new(d, masscenter))
     }
 
+    /// The body frame's unit vector `x̂` (SymPy's `body.x`).
+    pub fn x(&self) -> Vector<'w> {
+        self.frame.x()
+    }
+
+    /// The body frame's unit vector `ŷ`.
+    pub fn y(&self) -> Vector<'w> {
+        self.frame.y()
+    }
+
+    /// The body frame's unit vector `ẑ`.
+    pub fn z(&self) -> Vector<'w> {
+        self.frame.z()
+    }
+
     /// The inertia about the mass centre: the given one, or, if it was given about another point
     /// `P`, `I_P − m[(r·r)U − r⊗r]` with `r = r_{G/P}` in the body frame.
     pub fn central_inertia(&self) -> Result<Dyadic<'w>> {
