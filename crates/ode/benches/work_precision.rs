@@ -65,7 +65,7 @@ fn bench(c: &mut Criterion) {
     group.warm_up_time(Duration::from_millis(300));
     group.measurement_time(Duration::from_secs(2));
     for p in problems() {
-        for method in [Method::Radau5, Method::Rodas5P] {
+        for method in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
             for rtol in [1e-6, 1e-8] {
                 // Only the final state is needed: output at t1 alone.
                 let o = Options::new(method)

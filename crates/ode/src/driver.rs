@@ -2,6 +2,7 @@
 //! output, events, statistics and failure reports. Also the reusable
 //! [`Solver`] workspace and the [`solve`] entry point.
 
+use crate::bdf::Bdf;
 use crate::dop853::Dop853;
 use crate::dopri5::Dopri5;
 use crate::error::{Error, Failure};
@@ -40,6 +41,7 @@ pub struct Solver {
     dop853: Option<Box<Dop853>>,
     radau5: Option<Box<Radau5>>,
     rodas: Option<Box<Rodas5P>>,
+    bdf: Option<Box<Bdf>>,
 }
 
 /// Integrate `M(t,x) x' = f(t,x)` from `(t0, x0)` to `t1 > t0` with a
@@ -71,6 +73,7 @@ impl Solver {
             dop853: None,
             radau5: None,
             rodas: None,
+            bdf: None,
         }
     }
 
@@ -120,6 +123,10 @@ impl Solver {
             }
             Method::Rodas5P => {
                 let st = self.rodas.get_or_insert_with(|| Box::new(Rodas5P::new(n)));
+                run(&mut **st, sc, sys, t0, t1, x0, options)
+            }
+            Method::Bdf => {
+                let st = self.bdf.get_or_insert_with(|| Box::new(Bdf::new(n)));
                 run(&mut **st, sc, sys, t0, t1, x0, options)
             }
         }
@@ -185,10 +192,13 @@ impl Solver {
                 o.method
             ));
         }
-        if o.method == Method::Rodas5P && sys.mass_kind() == MassKind::StateDependent {
-            return Err(
-                "Rodas5P supports constant mass matrices only; use Radau5 for M(t, x)".into(),
-            );
+        if matches!(o.method, Method::Rodas5P | Method::Bdf)
+            && sys.mass_kind() == MassKind::StateDependent
+        {
+            return Err(format!(
+                "{:?} supports constant mass matrices only; use Radau5 for M(t, x)",
+                o.method
+            ));
         }
         Ok(())
     }

@@ -155,6 +155,7 @@
 // Numeric kernels index several arrays in lockstep; explicit ranges read clearer.
 #![allow(clippy::needless_range_loop)]
 
+mod bdf;
 mod control;
 mod dop853;
 mod dopri5;

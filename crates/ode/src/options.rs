@@ -15,12 +15,14 @@ pub enum Method {
     Radau5,
     /// Rosenbrock method Rodas5P (Steinebach 2023), order 5(4). Stiff, DAEs of index 1.
     Rodas5P,
+    /// Variable-order (1–5) BDF/NDF as SciPy's `BDF`. Stiff, DAEs of index 1.
+    Bdf,
 }
 
 impl Method {
     /// Whether the method uses a Jacobian (and supports non-identity mass matrices).
     pub fn is_implicit(self) -> bool {
-        matches!(self, Method::Radau5 | Method::Rodas5P)
+        matches!(self, Method::Radau5 | Method::Rodas5P | Method::Bdf)
     }
 }
 

@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use sinew_ode::{Error, FnSystem, MassKind, Method, Options, System, solve};
 
-const IMPLICIT: [Method; 2] = [Method::Radau5, Method::Rodas5P];
+const IMPLICIT: [Method; 3] = [Method::Radau5, Method::Rodas5P, Method::Bdf];
 
 /// x1' = -x1 + x2, 0 = x2 - sin t. Exact: x2 = sin t,
 /// x1 = 1.5 e^{-t} + (sin t - cos t) / 2.

@@ -5,11 +5,12 @@ use sinew_ode::{
     Direction, Error, Event, FnSystem, Method, Options, Solver, Status, System, solve,
 };
 
-const METHODS: [Method; 4] = [
+const METHODS: [Method; 5] = [
     Method::Dopri5,
     Method::Dop853,
     Method::Radau5,
     Method::Rodas5P,
+    Method::Bdf,
 ];
 
 /// x' = -x + u(t), u piecewise constant switching at 0.5 and 1.5, set only
@@ -145,11 +146,20 @@ fn falling_ball_terminal_event() {
         assert_eq!(sol.status, Status::Terminated { event: 2 }, "{m:?}");
         let idx: Vec<usize> = sol.events.iter().map(|e| e.index).collect();
         assert_eq!(idx, vec![1, 2], "{m:?}: direction filtering");
-        // The solution is a quadratic polynomial, which every method and its
-        // dense output reproduce up to round-off; roots are located to a few
-        // ulps, so 1e-9 leaves room for round-off in the stages only.
-        assert!((sol.events[0].t - t_five).abs() < 1e-9, "{m:?}");
-        assert!((sol.events[1].t - t_hit).abs() < 1e-9, "{m:?}");
+        // The solution is a quadratic polynomial, which the one-step methods
+        // and their dense output reproduce up to round-off; roots are located
+        // to a few ulps, so 1e-9 leaves room for round-off in the stages
+        // only. BDF starts at order 1 (backward Euler is not exact for
+        // quadratics), so its event times carry its global error, measured
+        // 2e-9 at rtol 1e-8: allow 1e-7.
+        let tol = if m == Method::Bdf { 1e-7 } else { 1e-9 };
+        println!(
+            "{m:?}: event time errors {:.1e} {:.1e}",
+            sol.events[0].t - t_five,
+            sol.events[1].t - t_hit
+        );
+        assert!((sol.events[0].t - t_five).abs() < tol, "{m:?}");
+        assert!((sol.events[1].t - t_hit).abs() < tol, "{m:?}");
         assert!(sol.events[1].x[0].abs() < 1e-8, "{m:?}");
         assert_eq!(sol.last_time(), Some(sol.events[1].t), "{m:?}");
     }

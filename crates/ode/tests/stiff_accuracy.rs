@@ -69,6 +69,11 @@ fn check(method: Method, case: &Case, margins: [f64; 3]) {
 // floating-point differences between platforms, floored at zero. Measured:
 //   Radau5  HIRES 5.07 6.47 7.52 | VDPOL 5.47 6.76 9.00 | ROBER 5.42 7.72 9.57
 //   Rodas5P HIRES 3.97 6.73 9.11 | VDPOL 4.69 6.47 8.25 | ROBER 5.09 6.61 8.43
+//   Bdf     HIRES 3.03 5.08 7.32 | VDPOL 3.29 5.00 7.15 | ROBER 3.64 5.25 6.90
+// BDF is one to one and a half digits short everywhere, exactly as SciPy's
+// BDF that it follows (same digits and function counts within 1%, see the
+// crate docs): its local error estimate controls the error of one step of a
+// multistep recursion whose errors accumulate.
 // RADAU5 on HIRES at 1e-8 falls half a digit short: its internal
 // tolerance transformation rtol' = 0.1 rtol^(2/3) asks for less than rtol
 // at tight tolerances (by design, Hairer & Wanner IV.8). Rodas5P at
@@ -86,4 +91,11 @@ fn rodas5p_test_set() {
     check(Method::Rodas5P, &HIRES, [0.6, 0.0, 0.0]);
     check(Method::Rodas5P, &VDPOL, [0.0, 0.1, 0.3]);
     check(Method::Rodas5P, &ROBER, [0.0, 0.0, 0.1]);
+}
+
+#[test]
+fn bdf_test_set() {
+    check(Method::Bdf, &HIRES, [1.5, 1.5, 1.2]);
+    check(Method::Bdf, &VDPOL, [1.3, 1.5, 1.4]);
+    check(Method::Bdf, &ROBER, [0.9, 1.3, 1.6]);
 }
