@@ -1,5 +1,6 @@
 //! The crate's one error type.
 
+use sinew_mech::MechError;
 use sinew_sym::SymError;
 use thiserror::Error;
 
@@ -92,6 +93,47 @@ pub enum BioError {
         /// The last residual.
         residual: f64,
     },
+    /// A pathway needs more attachment points than it was given.
+    #[error("a {what} needs at least {min} attachment points, got {got}")]
+    TooFewAttachments {
+        /// The kind of pathway.
+        what: String,
+        /// The minimum.
+        min: usize,
+        /// The number given.
+        got: usize,
+    },
+    /// A wrapping pathway's attachment point is not on the wrapping surface (checked with a
+    /// relative tolerance on the radius, not exact equality).
+    #[error(
+        "point `{point}` is {distance} from the axis or centre of a {geometry} of radius {radius}"
+    )]
+    PointNotOnSurface {
+        /// The point's name.
+        point: String,
+        /// `sphere` or `cylinder`.
+        geometry: String,
+        /// Its distance from the centre (sphere) or the axis (cylinder).
+        distance: f64,
+        /// The radius.
+        radius: f64,
+    },
+    /// The geodesic between two points is not unique or not defined (coincident or antipodal points
+    /// on a sphere, points on the same generator of a cylinder with a zero angle).
+    #[error("the geodesic between `{a}` and `{b}` on the {geometry} is degenerate: {reason}")]
+    DegenerateGeodesic {
+        /// First point's name.
+        a: String,
+        /// Second point's name.
+        b: String,
+        /// `sphere` or `cylinder`.
+        geometry: String,
+        /// Why.
+        reason: String,
+    },
+    /// An error from the mechanics layer (frames, points, vectors).
+    #[error(transparent)]
+    Mech(#[from] MechError),
     /// An error from the symbolic core (for example an unbound atom during a numeric check).
     #[error(transparent)]
     Sym(#[from] SymError),

@@ -25,13 +25,20 @@
 #![forbid(unsafe_code)]
 
 pub mod activation;
+pub mod actuator;
 pub mod curves;
 mod equilibrium;
 pub mod error;
 pub mod musculotendon;
+pub mod pathway;
 mod symbols;
+pub mod wrapping;
 
 pub use activation::{Activation, FirstOrderActivationDeGroote2016, ZerothOrderActivation};
+pub use actuator::{
+    Actuator, CoulombKineticFriction, DuffingSpring, ForceActuator, LinearDamper, LinearSpring,
+    MusculotendonActuator, TorqueActuator, loads_of,
+};
 pub use curves::{
     DeGroote2016Curves, FiberForceLengthActive, FiberForceLengthPassive, FiberForceVelocity,
     TendonForceLength,
@@ -40,4 +47,8 @@ pub use error::{BioError, Result};
 pub use musculotendon::{
     Formulation, MusculotendonConstants, MusculotendonDeGroote2016, MusculotendonEquations,
     MusculotendonOutputs,
+};
+pub use pathway::{LinearPathway, ObstacleSetPathway, Pathway};
+pub use wrapping::{
+    DEFAULT_SURFACE_TOLERANCE, WrappingCylinder, WrappingGeometry, WrappingPathway, WrappingSphere,
 };
