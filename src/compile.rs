@@ -7,7 +7,7 @@
 
 use std::time::Instant;
 
-use sinew_jit::{Kernel, KernelSpec, OpCounts};
+use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, OpCounts};
 use sinew_sym::{Expr, Node};
 
 use crate::error::Error;
@@ -104,12 +104,19 @@ impl CompiledModel {
             }
         }
         let js = spec("jacobian", model).input("v", v).output("j", jac);
+        let irs = [
+            Ir::lower(a, &mf)?,
+            Ir::lower(a, &outs)?,
+            Ir::lower(a, &js)?,
+            Ir::lower(a, &cons)?,
+        ];
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let mass_forcing = Kernel::compile(a, &mf)?;
-        let outputs = Kernel::compile(a, &outs)?;
-        let jacobian = Kernel::compile(a, &js)?;
-        let constraints = Kernel::compile(a, &cons)?;
+        let opts = CompileOptions::default();
+        let [mass_forcing, outputs, jacobian, constraints] =
+            irs.map(|ir| Kernel::from_ir(ir, &opts));
+        let (mass_forcing, outputs, jacobian, constraints) =
+            (mass_forcing?, outputs?, jacobian?, constraints?);
         let compile_s = start.elapsed().as_secs_f64();
         Ok(CompiledModel {
             state_names: model.state_names.clone(),
@@ -128,6 +135,20 @@ impl CompiledModel {
             lower_s,
             compile_s,
         })
+    }
+
+    /// The C source of every kernel (prelude and main function each), for `sinew emit-c`.
+    pub fn emit_c(&self) -> String {
+        [
+            &self.mass_forcing,
+            &self.outputs,
+            &self.jacobian,
+            &self.constraints,
+        ]
+        .iter()
+        .map(|k| sinew_jit::emit_c(k.ir()))
+        .collect::<Vec<_>>()
+        .join("\n")
     }
 
     /// Number of states.

@@ -20,6 +20,7 @@ pub mod import;
 pub mod init;
 pub mod linsolve;
 pub mod model;
+pub mod plot;
 pub mod simulate;
 pub mod trajectory;
 

@@ -50,6 +50,8 @@ pub struct ModelSystem<'a> {
     jac: Evaluator,
     solver: MassSolver,
     xdot: Vec<f64>,
+    col: Vec<f64>,
+    sol: Vec<f64>,
     /// The first failure seen inside `rhs` (a singular `M`), with its time.
     failure: Option<(usize, f64)>,
 }
@@ -71,6 +73,8 @@ impl<'a> ModelSystem<'a> {
             jac,
             solver: model.mass_solver.clone(),
             xdot: vec![0.0; model.n_states()],
+            col: vec![0.0; model.n_states()],
+            sol: vec![0.0; model.n_states()],
             failure: None,
         }
     }
@@ -120,13 +124,12 @@ impl System for ModelSystem<'_> {
             // Column j of J solves M J[:, j] = R[:, j]; M is still in the (M, F) evaluator.
             let r = self.jac.output(0);
             let m = self.mf.output(0);
-            let mut col = vec![0.0; n];
-            let mut sol = vec![0.0; n];
+            let (col, sol) = (&mut self.col, &mut self.sol);
             for j in 0..n {
                 for i in 0..n {
                     col[i] = r[i * n + j];
                 }
-                if self.solver.solve(m, &col, &mut sol).is_err() {
+                if self.solver.solve(m, col, sol).is_err() {
                     jac.fill(f64::NAN);
                     break;
                 }
