@@ -16,7 +16,12 @@ fn build(a: &Arena, levels: usize) -> Vec<Expr> {
         let i = k % 4;
         let c = a.cos(a.add(s[i], q[(k + 1) % 4]));
         let t = a.mul(p[i], a.sin(s[(i + 1) % 4]));
-        let n = a.sum([a.mul(c, s[(i + 2) % 4]), t, a.powi(s[(i + 3) % 4], 2), a.int(k as i64)]);
+        let n = a.sum([
+            a.mul(c, s[(i + 2) % 4]),
+            t,
+            a.powi(s[(i + 3) % 4], 2),
+            a.int(k as i64),
+        ]);
         s[i] = a.div(n, a.add(a.int(1), a.powi(c, 2)));
     }
     s

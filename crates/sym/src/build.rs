@@ -318,7 +318,11 @@ impl Arena {
             return then;
         }
         if let (Some(x), Some(y)) = (self.as_number(lhs), self.as_number(rhs)) {
-            return if cmp.holds(x.to_f64(), y.to_f64()) { then } else { otherwise };
+            return if cmp.holds(x.to_f64(), y.to_f64()) {
+                then
+            } else {
+                otherwise
+            };
         }
         self.intern(Node::Select {
             cmp,

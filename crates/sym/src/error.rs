@@ -12,7 +12,9 @@ pub enum SymError {
         name: String,
     },
     /// A derivative or a linear extraction was asked with respect to something that is not an atom.
-    #[error("cannot differentiate with respect to `{expr}`: not a symbol, the time or a dynamic symbol")]
+    #[error(
+        "cannot differentiate with respect to `{expr}`: not a symbol, the time or a dynamic symbol"
+    )]
     NotAnAtom {
         /// Display form of the offending expression.
         expr: String,

@@ -33,7 +33,11 @@ impl Arena {
 
     /// Evaluates several expressions at once (shared subexpressions computed once); `value` gives
     /// each atom's value, or `None` if unbound (an error naming the atom).
-    pub fn eval_many(&self, exprs: &[Expr], value: impl Fn(Expr) -> Option<f64>) -> Result<Vec<f64>> {
+    pub fn eval_many(
+        &self,
+        exprs: &[Expr],
+        value: impl Fn(Expr) -> Option<f64>,
+    ) -> Result<Vec<f64>> {
         let order = self.reachable(exprs);
         let mut v: FxHashMap<Expr, f64> = FxHashMap::default();
         v.reserve(order.len());

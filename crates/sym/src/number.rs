@@ -215,7 +215,9 @@ impl fmt::Display for Number {
         match *self {
             Number::Rational(n, 1) => write!(f, "{n}"),
             Number::Rational(n, d) => write!(f, "{n}/{d}"),
-            Number::Float(x) if x.is_finite() && x == x.trunc() && x.abs() < 1e16 => write!(f, "{x:.1}"),
+            Number::Float(x) if x.is_finite() && x == x.trunc() && x.abs() < 1e16 => {
+                write!(f, "{x:.1}")
+            }
             Number::Float(x) => write!(f, "{x:?}"),
         }
     }
@@ -230,17 +232,26 @@ mod tests {
         let a = Number::rational(2, 4).unwrap();
         assert_eq!(a, Number::HALF);
         assert_eq!(Number::rational(1, -3).unwrap(), Number::Rational(-1, 3));
-        assert_eq!(a.add(Number::rational(1, 3).unwrap()), Number::Rational(5, 6));
+        assert_eq!(
+            a.add(Number::rational(1, 3).unwrap()),
+            Number::Rational(5, 6)
+        );
         assert_eq!(a.mul(Number::int(4)), Number::int(2));
         assert_eq!(Number::rational(1, 0), None);
     }
 
     #[test]
     fn powers_fold_exactly_or_decline() {
-        assert_eq!(Number::rational(2, 3).unwrap().pow(Number::int(-2)), Some(Number::Rational(9, 4)));
+        assert_eq!(
+            Number::rational(2, 3).unwrap().pow(Number::int(-2)),
+            Some(Number::Rational(9, 4))
+        );
         assert_eq!(Number::int(2).pow(Number::HALF), None);
         assert_eq!(Number::ZERO.pow(Number::int(-1)), None);
-        assert_eq!(Number::Float(2.0).pow(Number::HALF), Some(Number::Float(2f64.sqrt())));
+        assert_eq!(
+            Number::Float(2.0).pow(Number::HALF),
+            Some(Number::Float(2f64.sqrt()))
+        );
     }
 
     #[test]

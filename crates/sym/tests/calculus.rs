@@ -121,7 +121,10 @@ fn linear_extraction() {
     let e0 = a.sum([a.mul(m, u1), a.mul(a.cos(q), u2), a.sin(q)]);
     let e1 = a.sub(a.mul(a.int(3), u2), m);
     let lin = a.linear_coefficients(&[e0, e1], &[u1, u2]).unwrap();
-    assert_eq!(lin.matrix, vec![vec![m, a.cos(q)], vec![a.int(0), a.int(3)]]);
+    assert_eq!(
+        lin.matrix,
+        vec![vec![m, a.cos(q)], vec![a.int(0), a.int(3)]]
+    );
     assert_eq!(lin.remainder, vec![a.sin(q), a.neg(m)]);
     let bad = a.mul(u1, u1);
     assert!(matches!(

@@ -64,7 +64,10 @@ fn exact_rational_folding() {
     let third = a.rational(1, 3).unwrap();
     let sixth = a.rational(1, 6).unwrap();
     assert_eq!(a.add(third, sixth), a.rational(1, 2).unwrap());
-    assert_eq!(a.powi(a.rational(2, 3).unwrap(), -2), a.rational(9, 4).unwrap());
+    assert_eq!(
+        a.powi(a.rational(2, 3).unwrap(), -2),
+        a.rational(9, 4).unwrap()
+    );
     assert_eq!(a.rational(3, 0), Err(SymError::ZeroDenominator { num: 3 }));
     // sqrt(2) stays symbolic, 4^(1/2) too (no integer roots are folded), floats fold.
     assert!(matches!(a.node(a.sqrt(a.int(2))), Node::Pow(..)));
@@ -102,7 +105,10 @@ fn printing_is_sympy_like() {
     assert_eq!(s(a.mul(a.rational(1, 3).unwrap(), x)), "(1/3)*x");
     assert_eq!(s(a.powi(a.add(x, y), 2)), "(x + y)**2");
     assert_eq!(s(a.sqrt(x)), "sqrt(x)");
-    assert_eq!(s(a.mul(a.cos(q), a.dt(q))), "cos(q1(t))*Derivative(q1(t), t)");
+    assert_eq!(
+        s(a.mul(a.cos(q), a.dt(q))),
+        "cos(q1(t))*Derivative(q1(t), t)"
+    );
     assert_eq!(s(a.neg(x)), "-x");
 }
 

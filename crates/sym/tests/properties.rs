@@ -46,18 +46,30 @@ fn recipe(smooth: bool) -> impl Strategy<Value = Recipe> {
             .collect();
         let b = |r: Recipe| Box::new(r);
         let mut options: Vec<BoxedStrategy<Recipe>> = vec![
-            (inner.clone(), inner.clone()).prop_map(move |(x, y)| Recipe::Add(b(x), b(y))).boxed(),
-            (inner.clone(), inner.clone()).prop_map(move |(x, y)| Recipe::Sub(b(x), b(y))).boxed(),
-            (inner.clone(), inner.clone()).prop_map(move |(x, y)| Recipe::Mul(b(x), b(y))).boxed(),
-            (inner.clone(), inner.clone()).prop_map(move |(x, y)| Recipe::Div(b(x), b(y))).boxed(),
-            (inner.clone(), -3i64..=4).prop_map(move |(x, n)| Recipe::PowI(b(x), n)).boxed(),
+            (inner.clone(), inner.clone())
+                .prop_map(move |(x, y)| Recipe::Add(b(x), b(y)))
+                .boxed(),
+            (inner.clone(), inner.clone())
+                .prop_map(move |(x, y)| Recipe::Sub(b(x), b(y)))
+                .boxed(),
+            (inner.clone(), inner.clone())
+                .prop_map(move |(x, y)| Recipe::Mul(b(x), b(y)))
+                .boxed(),
+            (inner.clone(), inner.clone())
+                .prop_map(move |(x, y)| Recipe::Div(b(x), b(y)))
+                .boxed(),
+            (inner.clone(), -3i64..=4)
+                .prop_map(move |(x, n)| Recipe::PowI(b(x), n))
+                .boxed(),
             (inner.clone(), -3i64..=3, 2i64..=3)
                 .prop_map(move |(x, p, q)| Recipe::PowQ(b(x), p, q))
                 .boxed(),
             (proptest::sample::select(funcs), inner.clone())
                 .prop_map(move |(f, x)| Recipe::Func(f, b(x)))
                 .boxed(),
-            (inner.clone(), inner.clone()).prop_map(move |(x, y)| Recipe::Atan2(b(x), b(y))).boxed(),
+            (inner.clone(), inner.clone())
+                .prop_map(move |(x, y)| Recipe::Atan2(b(x), b(y)))
+                .boxed(),
         ];
         if !smooth {
             options.push(
@@ -126,7 +138,10 @@ fn direct(r: &Recipe, x: &[f64; NVARS]) -> (f64, f64) {
                 (va.powi(*n as i32), ma.powi(*n as i32))
             } else {
                 let base = 1.0 + va * va;
-                (base.powi(*n as i32), (1.0 + ma * ma).powi(n.unsigned_abs() as i32))
+                (
+                    base.powi(*n as i32),
+                    (1.0 + ma * ma).powi(n.unsigned_abs() as i32),
+                )
             }
         }
         Recipe::PowQ(a, p, q) => {
