@@ -194,12 +194,12 @@ fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
         .clone()
         .unwrap_or_else(|| InputSchedule::constant(vec![0.0; model.n_inputs()]));
     schedule.validate(model.n_inputs(), "input_schedule")?;
-    if let Some(te) = &sc.t_eval {
-        if te.iter().any(|&t| !(t >= t0 && t <= t1)) || te.windows(2).any(|w| w[1] < w[0]) {
-            return Err(Error::Scenario(
-                "t_eval must be nondecreasing and inside t_span".into(),
-            ));
-        }
+    if let Some(te) = &sc.t_eval
+        && (te.iter().any(|&t| !(t >= t0 && t <= t1)) || te.windows(2).any(|w| w[1] < w[0]))
+    {
+        return Err(Error::Scenario(
+            "t_eval must be nondecreasing and inside t_span".into(),
+        ));
     }
     Ok(Resolved {
         t0,

@@ -132,7 +132,7 @@ fn lower_node(
             let mut acc: Option<Value> = None;
             for (i, x) in rest.iter().enumerate() {
                 let v = if i == 0 && neg {
-                    let c = arena.as_number(*x).expect("checked").neg();
+                    let c = -arena.as_number(*x).expect("checked");
                     if c.is_one() {
                         continue;
                     }

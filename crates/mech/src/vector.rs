@@ -302,7 +302,7 @@ impl fmt::Display for Vector<'_> {
                 }
                 let (coef, rest) = a.split_coefficient(e);
                 let negative = coef.is_negative();
-                let mag = if negative { coef.neg() } else { coef };
+                let mag = if negative { -coef } else { coef };
                 let body = if rest == a.int(1) {
                     format!("{mag}")
                 } else if mag.is_one() {

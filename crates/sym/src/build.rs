@@ -67,7 +67,7 @@ impl Arena {
         let mut index: FxHashMap<Expr, usize> = FxHashMap::default();
         let mut push = |t: Expr, constant: &mut Number| {
             if let Some(n) = self.as_number(t) {
-                *constant = constant.add(n);
+                *constant = *constant + n;
                 return;
             }
             let (c, rest) = self.split_coefficient(t);
@@ -80,7 +80,7 @@ impl Arena {
                 index.get(&rest).copied()
             };
             match pos {
-                Some(i) => acc[i].1 = acc[i].1.add(c),
+                Some(i) => acc[i].1 = acc[i].1 + c,
                 None => {
                     if !index.is_empty() || acc.len() >= LINEAR_SCAN {
                         index.insert(rest, acc.len());
@@ -157,7 +157,7 @@ impl Arena {
         while let Some(f) = stack.pop() {
             let (base, e) = match self.node(f) {
                 Node::Num(n) => {
-                    coeff = coeff.mul(n);
+                    coeff = coeff * n;
                     continue;
                 }
                 Node::Mul(xs) => {
@@ -181,7 +181,7 @@ impl Arena {
             let exp = if e.len() == 1 { e[0] } else { self.sum(e) };
             let p = self.pow(base, exp);
             match self.node(p) {
-                Node::Num(n) => coeff = coeff.mul(n),
+                Node::Num(n) => coeff = coeff * n,
                 Node::Mul(_) => {
                     needs_pass = true;
                     out.push(p)
@@ -265,7 +265,7 @@ impl Arena {
                     return self.int(0);
                 }
                 if f == Func::Abs {
-                    return self.number(if n.is_negative() { n.neg() } else { n });
+                    return self.number(if n.is_negative() { -n } else { n });
                 }
                 if f == Func::Sign {
                     return self.int(if n.is_negative() { -1 } else { 1 });

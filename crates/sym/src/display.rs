@@ -61,7 +61,7 @@ fn write_expr(a: &Arena, e: Expr, prec: u8, f: &mut fmt::Formatter<'_>) -> fmt::
                 let (c, rest) = a.split_coefficient(x);
                 if i > 0 && c.is_negative() {
                     write!(f, " - ")?;
-                    write_term(a, c.neg(), rest, f)?;
+                    write_term(a, -c, rest, f)?;
                 } else {
                     if i > 0 {
                         write!(f, " + ")?;
@@ -95,7 +95,7 @@ fn write_expr(a: &Arena, e: Expr, prec: u8, f: &mut fmt::Formatter<'_>) -> fmt::
                 Some(n) if n.is_negative() => {
                     // b^-k prints as 1/b^k
                     write!(f, "1/")?;
-                    return write_power(a, b, a.number(n.neg()), f);
+                    return write_power(a, b, a.number(-n), f);
                 }
                 _ => {}
             }
@@ -161,7 +161,7 @@ fn write_term(a: &Arena, c: Number, rest: Expr, f: &mut fmt::Formatter<'_>) -> f
         match a.node(x) {
             Node::Pow(b, k) if a.as_number(k).is_some_and(|n| n.is_negative()) => {
                 let n = a.as_number(k).expect("checked");
-                den.push((b, n.neg()));
+                den.push((b, -n));
             }
             Node::Num(n) if n.is_one() => {}
             _ => num.push(x),

@@ -107,7 +107,7 @@ impl Number {
     }
 
     /// `self + other`.
-    pub fn add(self, other: Number) -> Number {
+    fn sum_with(self, other: Number) -> Number {
         match (self, other) {
             (Number::Rational(a, b), Number::Rational(c, d)) => {
                 let (a, b, c, d) = (i128::from(a), i128::from(b), i128::from(c), i128::from(d));
@@ -118,7 +118,7 @@ impl Number {
     }
 
     /// `self * other`.
-    pub fn mul(self, other: Number) -> Number {
+    fn product_with(self, other: Number) -> Number {
         match (self, other) {
             (Number::Rational(a, b), Number::Rational(c, d)) => {
                 let (a, b, c, d) = (i128::from(a), i128::from(b), i128::from(c), i128::from(d));
@@ -126,11 +126,6 @@ impl Number {
             }
             _ => Number::Float(self.to_f64() * other.to_f64()),
         }
-    }
-
-    /// `-self`.
-    pub fn neg(self) -> Number {
-        self.mul(Number::MINUS_ONE)
     }
 
     /// `1/self`, or `None` for an exact zero (a float zero gives an infinity, as IEEE does).
@@ -153,14 +148,14 @@ impl Number {
                 let mut k = e.unsigned_abs();
                 while k > 0 {
                     if k & 1 == 1 {
-                        acc = acc.mul(sq);
+                        acc = acc * sq;
                         if matches!(acc, Number::Float(_)) {
                             return Some(Number::Float(self.to_f64().powf(exp.to_f64())));
                         }
                     }
                     k >>= 1;
                     if k > 0 {
-                        sq = sq.mul(sq);
+                        sq = sq * sq;
                     }
                 }
                 Some(acc)
@@ -179,6 +174,29 @@ impl Number {
             let tag = |n: Number| matches!(n, Number::Float(_)) as u8;
             tag(self).cmp(&tag(other))
         })
+    }
+}
+
+impl std::ops::Add for Number {
+    type Output = Number;
+    /// Exact for rationals (float on overflow), IEEE otherwise.
+    fn add(self, other: Number) -> Number {
+        self.sum_with(other)
+    }
+}
+
+impl std::ops::Mul for Number {
+    type Output = Number;
+    /// Exact for rationals (float on overflow), IEEE otherwise.
+    fn mul(self, other: Number) -> Number {
+        self.product_with(other)
+    }
+}
+
+impl std::ops::Neg for Number {
+    type Output = Number;
+    fn neg(self) -> Number {
+        self * Number::MINUS_ONE
     }
 }
 
@@ -232,11 +250,8 @@ mod tests {
         let a = Number::rational(2, 4).unwrap();
         assert_eq!(a, Number::HALF);
         assert_eq!(Number::rational(1, -3).unwrap(), Number::Rational(-1, 3));
-        assert_eq!(
-            a.add(Number::rational(1, 3).unwrap()),
-            Number::Rational(5, 6)
-        );
-        assert_eq!(a.mul(Number::int(4)), Number::int(2));
+        assert_eq!(a + Number::rational(1, 3).unwrap(), Number::Rational(5, 6));
+        assert_eq!(a * Number::int(4), Number::int(2));
         assert_eq!(Number::rational(1, 0), None);
     }
 
@@ -258,6 +273,6 @@ mod tests {
     fn overflow_falls_back_to_float() {
         // 2^62 * 4 overflows i64; the product must become the (exact here) float 2^64.
         let big = Number::int(1 << 62);
-        assert_eq!(big.mul(Number::int(4)), Number::Float(2f64.powi(64)));
+        assert_eq!(big * Number::int(4), Number::Float(2f64.powi(64)));
     }
 }
