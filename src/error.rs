@@ -38,6 +38,9 @@ pub enum Error {
     /// A scenario or option that makes no sense (`t_span` reversed, no end time, …).
     #[error("invalid scenario: {0}")]
     Scenario(String),
+    /// A natively built model that is inconsistent (undeclared atom, duplicate, wrong kind).
+    #[error("invalid model: {0}")]
+    Model(String),
     /// The integration stopped early; the partial trajectory is kept.
     #[error("integration failed: {message}")]
     Integration {
