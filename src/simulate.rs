@@ -30,11 +30,14 @@ pub struct SimOptions {
 }
 
 impl Default for SimOptions {
-    /// DOP853 at `rtol = 1e-6`, `atol = 1e-8`: on the tutorial model this is the fastest setting
-    /// whose error against the tight reference is below 1e-5 in every state.
+    /// DOPRI5 at `rtol = 1e-6`, `atol = 1e-8`. Measured on the tutorial's `biceps_pulse` against
+    /// the tight reference (`sinew simulate --method M --rtol R`): DOPRI5 1e-6 → error 1.0e-6 with
+    /// 930 right-hand sides; DOP853 1e-6 → 7.5e-6 with 1020 (it rejects 12 of 70 steps on the
+    /// activation transients); RADAU5 and Rodas5P reach 1e-6 but cost 4–10× more on this nonstiff
+    /// model.
     fn default() -> Self {
         SimOptions {
-            method: Method::Dop853,
+            method: Method::Dopri5,
             rtol: 1e-6,
             atol: 1e-8,
             max_steps: 1_000_000,

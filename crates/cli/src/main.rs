@@ -50,7 +50,7 @@ enum Command {
         #[arg(long)]
         t_end: Option<f64>,
         /// Integration method.
-        #[arg(long, value_enum, default_value = "dop853")]
+        #[arg(long, value_enum, default_value = "dopri5")]
         method: MethodArg,
         /// Relative tolerance.
         #[arg(long, default_value_t = 1e-6)]
