@@ -311,7 +311,9 @@ pub const PARAMETER_VALUES: [f64; 19] = [
 #[allow(dead_code)] // also compiled into the tests, which do not call it
 fn main() -> Result<(), Box<dyn Error>> {
     let w = World::new();
+    let start = std::time::Instant::now();
     let m = arm_model(&w)?;
+    let built = start.elapsed();
     let a = w.arena();
     // The tutorial's initial configuration (q2…q4 solve the holonomic constraints), at rest, with
     // the biceps half activated and excited at 0.8.
@@ -370,5 +372,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         "forcing size: {} DAG nodes, {} tree operations",
         sizes.dag_nodes, sizes.tree_ops
     );
+    println!("model built and Kane's equations formed in {built:.2?}");
     Ok(())
 }

@@ -265,6 +265,16 @@ impl Activation {
         vec![self.excitation()]
     }
 
+    /// SymPy's alias `x` of [`Self::state`].
+    pub fn x(&self) -> Vec<Expr> {
+        self.state()
+    }
+
+    /// SymPy's alias `r` of [`Self::inputs`].
+    pub fn r(&self) -> Vec<Expr> {
+        self.inputs()
+    }
+
     /// Every constant expression of the model (`[τ_a, τ_d, b]` or empty).
     pub fn constant_exprs(&self) -> Vec<Expr> {
         match self {

@@ -401,6 +401,21 @@ impl MusculotendonEquations {
         &self.state
     }
 
+    /// SymPy's alias `x` of [`Self::state`].
+    pub fn x(&self) -> &[Expr] {
+        self.state()
+    }
+
+    /// SymPy's alias `r` of [`Self::inputs`].
+    pub fn r(&self) -> &[Expr] {
+        self.inputs()
+    }
+
+    /// SymPy's alias `p` of [`Self::parameters`].
+    pub fn p(&self) -> &[Expr] {
+        self.parameters()
+    }
+
     /// The algebraic variables among [`Self::state`] (`ṽ_M` or `dF̃_T/dt`; empty when explicit).
     /// Their mass-matrix rows and columns are zero.
     pub fn algebraic(&self) -> &[Expr] {
@@ -432,6 +447,10 @@ impl MusculotendonEquations {
 
     /// `ẋ` for the explicit formulations (`M` is the identity there, so this is `F`). Fails for the
     /// implicit ones, whose algebraic row has no derivative.
+    ///
+    /// Like SymPy's, the elastic formulations' rows contain the path's extension velocity, hence
+    /// the coordinates' derivatives `q̇`; substitute Kane's `kindiffdict()` (`q̇ → u`) to get a
+    /// first-order system in `(q, u, x)`.
     pub fn rhs(&self) -> Result<Vec<Expr>> {
         if self.formulation.is_implicit() {
             return Err(BioError::NotExplicit {
