@@ -51,7 +51,11 @@ fn atom_name(a: &Arena, e: Expr, what: &str, dynamic: bool) -> Result<String, Er
         _ => Err(bad(format!(
             "{what} `{}` must be a {}",
             a.display(e),
-            if dynamic { "dynamic symbol" } else { "constant symbol" }
+            if dynamic {
+                "dynamic symbol"
+            } else {
+                "constant symbol"
+            }
         ))),
     }
 }
@@ -78,7 +82,11 @@ impl OdeModel {
         }
         shape("forcing", n, parts.forcing.len())?;
         shape("initial_state", n, parts.initial_state.len())?;
-        shape("parameter_values", parts.parameters.len(), parts.parameter_values.len())?;
+        shape(
+            "parameter_values",
+            parts.parameters.len(),
+            parts.parameter_values.len(),
+        )?;
         let names = |v: &[Expr], what: &str, dynamic: bool| -> Result<Vec<String>, Error> {
             v.iter().map(|&e| atom_name(a, e, what, dynamic)).collect()
         };
@@ -94,7 +102,12 @@ impl OdeModel {
             .chain([a.time()])
             .collect();
         let mut seen = FxHashSet::default();
-        for e in parts.states.iter().chain(&parts.inputs).chain(&parts.parameters) {
+        for e in parts
+            .states
+            .iter()
+            .chain(&parts.inputs)
+            .chain(&parts.parameters)
+        {
             if !seen.insert(*e) {
                 return Err(bad(format!("`{}` is declared twice", a.display(*e))));
             }
@@ -117,7 +130,10 @@ impl OdeModel {
         }
         for (i, v) in parts.parameter_values.iter().enumerate() {
             if !v.is_finite() {
-                return Err(bad(format!("parameter `{}` has the non-finite value {v}", parameter_names[i])));
+                return Err(bad(format!(
+                    "parameter `{}` has the non-finite value {v}",
+                    parameter_names[i]
+                )));
             }
         }
         let time = a.time();
