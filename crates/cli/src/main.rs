@@ -146,8 +146,8 @@ fn main() -> ExitCode {
     }
 }
 
-fn method(m: MethodArg) -> Result<Method, Fail> {
-    Ok(match m {
+fn method(m: MethodArg) -> Method {
+    match m {
         MethodArg::Dopri5 => Method::Dopri5,
         MethodArg::Dop853 => Method::Dop853,
         MethodArg::Radau5 => Method::Radau5,
@@ -219,7 +219,7 @@ fn cmd_simulate(
     }
     let compiled = CompiledModel::new(&model)?;
     let opts = SimOptions {
-        method: method(m)?,
+        method: method(m),
         rtol,
         atol,
         ..SimOptions::default()
