@@ -152,12 +152,8 @@ fn method(m: MethodArg) -> Method {
         MethodArg::Dop853 => Method::Dop853,
         MethodArg::Radau5 => Method::Radau5,
         MethodArg::Rodas5p => Method::Rodas5P,
-        MethodArg::Bdf => {
-            return Err(bad(
-                "method bdf is not implemented yet; use radau5 or rodas5p",
-            ));
-        }
-    })
+        MethodArg::Bdf => Method::Bdf,
+    }
 }
 
 fn load(path: &Path) -> Result<(OdeModel, f64), Fail> {
