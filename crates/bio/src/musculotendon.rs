@@ -49,10 +49,13 @@ pub enum Formulation {
     /// Elastic tendon, state `F̃_T` (`F_T_tilde_{name}`), explicit ODE (singular at `a = 0`).
     TendonForceExplicit = 2,
     /// Elastic tendon, state `l̃_M`, algebraic variable `ṽ_M` (`v_M_tilde_{name}`): an index-1 DAE
-    /// with the equilibrium residual `fl_T(l̃_T) − F̃_M·cos α = 0`.
+    /// with the equilibrium residual `fl_T(l̃_T) − F̃_M·cos α = 0`. The residual's slope in `ṽ_M`
+    /// is `−(a·fl_act·fv′ + β)·cos α`, so the DAE stays index 1 at zero activation as long as the
+    /// fibre damping `β` is positive (SymPy's default 0.1): no singularity at `a = 0`.
     FiberLengthImplicit = 3,
     /// Elastic tendon, state `F̃_T`, algebraic variable `dF̃_T/dt` (`dF_T_tilde_{name}`): an index-1
-    /// DAE with the residual `F̃_T − F̃_M·cos α = 0`.
+    /// DAE with the residual `F̃_T − F̃_M·cos α = 0` (index 1 under the same condition, `β > 0` or
+    /// `a·fl_act > 0`).
     TendonForceImplicit = 4,
 }
 

@@ -264,9 +264,24 @@ impl<'w> WrappingGeometry<'w> for WrappingCylinder<'w> {
         let ar = self.point.world().arena();
         let pa = self.perpendicular(&a.pos_from(self.point)?)?;
         let pb = self.perpendicular(&b.pos_from(self.point)?)?;
-        let v = eval(ar, &[self.radius, pa.magnitude()?, pb.magnitude()?], value)?;
+        let exprs = [
+            self.radius,
+            pa.magnitude()?,
+            pb.magnitude()?,
+            b.pos_from(a)?.magnitude()?,
+        ];
+        let v = eval(ar, &exprs, value)?;
         check_radius(a, "cylinder", v[1], v[0], self.tolerance)?;
-        check_radius(b, "cylinder", v[2], v[0], self.tolerance)
+        check_radius(b, "cylinder", v[2], v[0], self.tolerance)?;
+        if v[3] <= self.tolerance * v[0].abs() {
+            return Err(BioError::DegenerateGeodesic {
+                a: a.name(),
+                b: b.name(),
+                geometry: "cylinder".to_owned(),
+                reason: "the points coincide".to_owned(),
+            });
+        }
+        Ok(())
     }
 
     fn frame(&self) -> Option<Frame<'w>> {

@@ -415,6 +415,11 @@ fn bad_pathways_are_typed_errors() {
     assert!(matches!(err, BioError::PointNotOnSurface { .. }));
     let err = WrappingPathway::new(pa, pc, WrappingSphere::new(half, o)).unwrap_err();
     assert!(matches!(err, BioError::DegenerateGeodesic { .. }), "{err}");
+    let err =
+        WrappingPathway::new(pa, pa, WrappingCylinder::new(half, o, n.z()).unwrap()).unwrap_err();
+    assert!(
+        matches!(err, BioError::DegenerateGeodesic { ref geometry, .. } if geometry == "cylinder")
+    );
     // Within tolerance is on the surface; beyond it is not (default 1e-9 relative).
     pb.set_pos(o, (0.5 * (1.0 + 1e-12)) * n.y());
     WrappingPathway::new(pa, pb, WrappingSphere::new(half, o)).unwrap();
