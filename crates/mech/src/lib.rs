@@ -42,6 +42,7 @@ mod frame;
 mod kane;
 mod loads;
 mod matrix;
+pub mod models;
 mod names;
 mod point;
 mod rotation;

@@ -4,7 +4,7 @@
 
 use sinew_mech::{
     ConstraintSolver, Inertia, KanesMethod, Load, Matrix, Particle, Result, RigidBody, World,
-    inertia_principal,
+    inertia_principal, kinetic_energy,
 };
 use sinew_sym::{Expr, FxHashMap};
 
@@ -15,6 +15,8 @@ pub struct Model<'w> {
     pub specified: Vec<Expr>,
     /// Holonomic constraints, when the model has them.
     pub holonomic: Option<Matrix<'w>>,
+    /// Total mechanical energy, for conservative models.
+    pub energy: Option<Expr>,
 }
 
 /// Reads a JSON file of `tests/data`.
@@ -33,11 +35,7 @@ pub fn f64s(v: &serde_json::Value) -> Vec<f64> {
 }
 
 pub fn matrix_f64(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array()
-        .expect("rows")
-        .iter()
-        .flat_map(|r| f64s(r))
-        .collect()
+    v.as_array().expect("rows").iter().flat_map(f64s).collect()
 }
 
 pub fn names(v: &serde_json::Value) -> Vec<String> {
@@ -148,6 +146,7 @@ pub fn simple_pendulum(w: &World) -> Result<Model<'_>> {
         params: vec![m, l, g],
         specified: vec![],
         holonomic: None,
+        energy: None,
     })
 }
 
@@ -182,12 +181,21 @@ pub fn double_pendulum(w: &World) -> Result<Model<'_>> {
     let mut kane = KanesMethod::builder(n, [q1, q2], [u1, u2])
         .kd_eqs([a.sub(u1, a.dt(q1)), a.sub(u2, a.dt(q2))])
         .build()?;
-    kane.kanes_equations(&[rod_a.into(), rod_b.into()], &loads)?;
+    let bodies = [rod_a.into(), rod_b.into()];
+    kane.kanes_equations(&bodies, &loads)?;
+    // Kinetic plus potential energy (heights along N.y from O).
+    let ke = kinetic_energy(n, &bodies)?;
+    let height = |p: sinew_mech::Point<'_>| p.pos_from(o)?.dot(&n.y());
+    let pe = a.add(
+        a.product([m1, g, height(ao)?]),
+        a.product([m2, g, height(bo)?]),
+    );
     Ok(Model {
         kane,
         params: vec![m1, m2, l1, l2, g],
         specified: vec![],
         holonomic: None,
+        energy: Some(a.add(ke, pe)),
     })
 }
 
@@ -252,51 +260,19 @@ pub fn rolling_disc(w: &World, explicit: bool, solver: ConstraintSolver) -> Resu
         params: vec![g, r, m],
         specified: vec![],
         holonomic: None,
+        energy: None,
     })
 }
 
-/// pydy.models.n_link_pendulum_on_cart(n, cart_force=True, joint_torques=False).
+/// pydy.models.n_link_pendulum_on_cart(n, cart_force=True, joint_torques=False), from the library.
 pub fn n_link_pendulum_on_cart(w: &World, n: usize) -> Result<Model<'_>> {
-    let a = w.arena();
-    let q = w.dynamicsymbols_vec(&format!("q:{}", n + 1));
-    let u = w.dynamicsymbols_vec(&format!("u:{}", n + 1));
-    let m = w.symbols_vec(&format!("m:{}", n + 1));
-    let l = w.symbols_vec(&format!("l:{n}"));
-    let [g] = w.symbols("g");
-    let frame_i = w.frame("I");
-    let o = w.point("O");
-    o.set_vel(frame_i, w.zero());
-    let p0 = w.point("P0");
-    p0.set_pos(o, q[0] * frame_i.x());
-    p0.set_vel(frame_i, u[0] * frame_i.x());
-    let mut points = vec![p0];
-    let mut particles = vec![Particle::new("Pa0", p0, m[0]).into()];
-    let mut loads = vec![Load::force(p0, -(w.ex(m[0]) * g * frame_i.y()))];
-    let mut kd = vec![a.sub(a.dt(q[0]), u[0])];
-    for i in 0..n {
-        let bi = w.frame(&format!("B{i}"));
-        bi.orient_axis(frame_i, q[i + 1], frame_i.z())?;
-        bi.set_ang_vel(frame_i, u[i + 1] * frame_i.z());
-        let prev = *points.last().expect("a point");
-        let pi = prev.locatenew(&format!("P{}", i + 1), l[i] * bi.y());
-        pi.v2pt_theory(prev, frame_i, bi)?;
-        points.push(pi);
-        particles.push(Particle::new(&format!("Pa{}", i + 1), pi, m[i + 1]).into());
-        loads.push(Load::force(pi, -(w.ex(m[i + 1]) * g * frame_i.y())));
-        kd.push(a.sub(a.dt(q[i + 1]), u[i + 1]));
-    }
-    let [f] = w.dynamicsymbols("F");
-    loads.push(Load::force(p0, f * frame_i.x()));
-    let mut kane = KanesMethod::builder(frame_i, &q, &u).kd_eqs(kd).build()?;
-    kane.kanes_equations(&particles, &loads)?;
-    let mut params = m;
-    params.extend(l);
-    params.push(g);
+    let m = sinew_mech::models::n_link_pendulum_on_cart(w, n, true, false)?;
     Ok(Model {
-        kane,
-        params,
-        specified: vec![f],
+        kane: m.kane,
+        params: m.parameters,
+        specified: m.specified,
         holonomic: None,
+        energy: None,
     })
 }
 
@@ -393,5 +369,6 @@ pub fn arm_lever(w: &World, solver: ConstraintSolver) -> Result<Model<'_>> {
         params: vec![dx, dy, dz, la, lc, ld, ma, mc, md, g, k, c, r],
         specified: vec![],
         holonomic: Some(holonomic),
+        energy: None,
     })
 }
