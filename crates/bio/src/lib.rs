@@ -90,6 +90,7 @@ pub mod error;
 pub mod musculotendon;
 pub mod pathway;
 mod symbols;
+pub mod tutorial;
 pub mod wrapping;
 
 pub use activation::{Activation, FirstOrderActivationDeGroote2016, ZerothOrderActivation};

@@ -8,16 +8,12 @@
 //! this configuration: mech's own tests hold the mass matrix to 1e-12). Rows that are exactly zero
 //! at rest (the acceleration-constraint rows, `f_dnh = 0` when `u = 0`) must be zero to 1e-15.
 
-#[path = "../examples/extensor_pathway.rs"]
-#[allow(dead_code)]
-mod tutorial;
-
 mod common;
 
 use common::{assert_abs, assert_rel, data, f, fs};
+use sinew_bio::tutorial::{PARAMETER_VALUES, arm_model};
 use sinew_mech::World;
 use sinew_sym::Expr;
-use tutorial::{PARAMETER_VALUES, arm_model};
 
 #[test]
 fn parameters_are_the_tutorials() {

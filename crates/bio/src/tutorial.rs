@@ -1,0 +1,308 @@
+//! The SymPy biomechanics tutorial ("Biomechanical Model Example") as a library model: an arm
+//! pressing a lever, a biceps on a [`LinearPathway`] and a triceps on `ExtensorPathway`, a pathway
+//! that wraps a circular arc around the elbow.
+//!
+//! `ExtensorPathway` is written purely against the public [`Pathway`] trait, exactly as a user
+//! writes their own pathway (attachments, length, extension velocity, loads); it lives here so that
+//! the tutorial example, its tests and the facade's end-to-end example share one implementation.
+//! `cargo run -p sinew-bio --example extensor_pathway` prints the tutorial's numbers.
+
+use crate::{
+    Actuator, FirstOrderActivationDeGroote2016, LinearPathway, MusculotendonActuator,
+    MusculotendonDeGroote2016, Pathway,
+};
+use sinew_mech::{
+    ConstraintSolver, Inertia, KanesMethod, Load, Matrix, Point, RigidBody, Vector, World,
+    inertia_principal,
+};
+use sinew_sym::Expr;
+
+/// A pathway wrapping a circular arc of radius `r` around a pin joint (the tutorial's
+/// `ExtensorPathway`): two straight segments of fixed length, tangent to the arc, and the arc,
+/// whose angle grows with the joint coordinate. Valid for `coordinate ≥ 0`, with the joint point
+/// and both attachments in the plane normal to the joint axis.
+pub struct ExtensorPathway<'w> {
+    origin: Point<'w>,
+    insertion: Point<'w>,
+    axis_point: Point<'w>,
+    axis: Vector<'w>,
+    parent_axis: Vector<'w>,
+    child_axis: Vector<'w>,
+    radius: Expr,
+    coordinate: Expr,
+    origin_distance: Expr,
+    insertion_distance: Expr,
+    origin_angle: Expr,
+    insertion_angle: Expr,
+}
+
+impl<'w> ExtensorPathway<'w> {
+    /// `origin` is fixed on the parent body, `insertion` on the child, `axis_point` is the joint,
+    /// `axis` the joint axis, `parent_axis`/`child_axis` the directions (fixed in the parent/child)
+    /// from the joint to the origin/insertion, `radius` the arc's radius and `coordinate` the joint
+    /// angle (zero when the bodies align, positive about `axis`).
+    #[allow(clippy::too_many_arguments)] // the tutorial's signature
+    pub fn new(
+        origin: Point<'w>,
+        insertion: Point<'w>,
+        axis_point: Point<'w>,
+        axis: Vector<'w>,
+        parent_axis: Vector<'w>,
+        child_axis: Vector<'w>,
+        radius: Expr,
+        coordinate: Expr,
+    ) -> crate::Result<Self> {
+        let a = origin.world().arena();
+        let origin_distance = axis_point.pos_from(origin)?.magnitude()?;
+        let insertion_distance = axis_point.pos_from(insertion)?.magnitude()?;
+        Ok(Self {
+            origin,
+            insertion,
+            axis_point,
+            axis: axis.normalize()?,
+            parent_axis: parent_axis.normalize()?,
+            child_axis: child_axis.normalize()?,
+            radius,
+            coordinate,
+            origin_distance,
+            insertion_distance,
+            origin_angle: a.asin(a.div(radius, origin_distance)),
+            insertion_angle: a.asin(a.div(radius, insertion_distance)),
+        })
+    }
+}
+
+impl<'w> Pathway<'w> for ExtensorPathway<'w> {
+    fn attachments(&self) -> Vec<Point<'w>> {
+        vec![self.origin, self.insertion]
+    }
+
+    /// The two fixed segments plus the arc `r·(origin angle + coordinate + insertion angle)`.
+    fn length(&self) -> crate::Result<Expr> {
+        let a = self.origin.world().arena();
+        let angle = a.sum([self.origin_angle, self.coordinate, self.insertion_angle]);
+        let arc = a.mul(self.radius, angle);
+        let origin_segment = a.mul(self.origin_distance, a.cos(self.origin_angle));
+        let insertion_segment = a.mul(self.insertion_distance, a.cos(self.insertion_angle));
+        Ok(a.sum([origin_segment, arc, insertion_segment]))
+    }
+
+    /// Only the arc changes: `r·q̇`.
+    fn extension_velocity(&self) -> crate::Result<Expr> {
+        let a = self.origin.world().arena();
+        Ok(a.mul(self.radius, a.dt(self.coordinate)))
+    }
+
+    /// Forces along the straight segments at the attachments, and their resultant on the joint.
+    fn to_loads(&self, force: Expr) -> crate::Result<Vec<Load<'w>>> {
+        let w = self.origin.world();
+        let a = w.arena();
+        let r = self.radius;
+        let parent_tangency = w.point("Aw");
+        let child_tangency = w.point("Bw");
+        let (co, so) = (a.cos(self.origin_angle), a.sin(self.origin_angle));
+        let (ci, si) = (a.cos(self.insertion_angle), a.sin(self.insertion_angle));
+        parent_tangency.set_pos(
+            self.axis_point,
+            -(self.parent_axis.cross(&self.axis)? * a.mul(r, co))
+                + self.parent_axis.scale(a.mul(r, so)),
+        );
+        child_tangency.set_pos(
+            self.axis_point,
+            self.child_axis.cross(&self.axis)? * a.mul(r, ci) + self.child_axis.scale(a.mul(r, si)),
+        );
+        let on_parent = self
+            .origin
+            .pos_from(parent_tangency)?
+            .normalize()?
+            .scale(force);
+        let on_child = self
+            .insertion
+            .pos_from(child_tangency)?
+            .normalize()?
+            .scale(force);
+        Ok(vec![
+            Load::force(self.origin, on_parent.clone()),
+            Load::force(self.axis_point, -(on_parent + on_child.clone())),
+            Load::force(self.insertion, on_child),
+        ])
+    }
+}
+
+/// The tutorial's model with its equations formed.
+pub struct ArmModel<'w> {
+    /// Kane's method after `kanes_equations` (1 independent speed, 3 dependent).
+    pub kane: KanesMethod<'w>,
+    /// The biceps on its linear pathway.
+    pub biceps: MusculotendonActuator<LinearPathway<'w>>,
+    /// The triceps on its extensor pathway.
+    pub triceps: MusculotendonActuator<ExtensorPathway<'w>>,
+    /// `[q1, q2, q3, q4]`.
+    pub q: [Expr; 4],
+    /// `[u1, u2, u3, u4]`.
+    pub u: [Expr; 4],
+    /// The parameters, in the tutorial's order.
+    pub parameters: Vec<Expr>,
+    /// The three holonomic constraints (hand on the lever).
+    pub holonomic: Matrix<'w>,
+}
+
+/// Builds the tutorial's arm and lever, line for line.
+pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
+    let a = w.arena();
+    let x = |e: Expr| w.ex(e);
+    let [q1, q2, q3, q4] = w.dynamicsymbols("q1, q2, q3, q4");
+    let [u1, u2, u3, u4] = w.dynamicsymbols("u1, u2, u3, u4");
+    let [dx, dy, dz] = w.symbols("dx, dy, dz");
+    let [la, lc, ld] = w.symbols("lA, lC, lD");
+    let [ma, mc, md] = w.symbols("mA, mC, mD");
+    let [g, k, c, r] = w.symbols("g, k, c, r");
+
+    let [n, fa, fb, fc, fd] = w.frames("N, A, B, C, D");
+    let [o, p1, p2, p3, p4] = w.points("O, P1, P2, P3, P4");
+    let [ao, co, cm, dm, do_] = w.points("Ao, Co, Cm, Dm, Do");
+
+    fa.orient_axis(n, q1, n.z())?;
+    fb.orient_axis(n, q2, n.y())?;
+    fc.orient_axis(fb, q3, fb.z())?;
+    fd.orient_axis(fc, q4, fc.y())?;
+    fa.set_ang_vel(n, u1 * n.z());
+    fb.set_ang_vel(n, u2 * n.y());
+    fc.set_ang_vel(fb, u3 * fb.z());
+    fd.set_ang_vel(fc, u4 * fc.y());
+
+    ao.set_pos(o, dx * n.x());
+    p1.set_pos(ao, la * fa.y());
+    p2.set_pos(o, dy * n.y() + dz * n.z());
+    co.set_pos(p2, x(lc) / 2i64 * fc.z());
+    cm.set_pos(p2, x(lc) / 3i64 * fc.z());
+    p3.set_pos(p2, lc * fc.z());
+    dm.set_pos(p3, x(ld) / 3i64 * fd.z());
+    do_.set_pos(p3, x(ld) / 2i64 * fd.z());
+    p4.set_pos(p3, ld * fd.z());
+    o.set_vel(n, w.zero());
+    ao.set_vel(n, w.zero());
+    p1.v2pt_theory(ao, n, fa)?;
+    p2.set_vel(n, w.zero());
+    co.v2pt_theory(p2, n, fc)?;
+    cm.v2pt_theory(p2, n, fc)?;
+    p3.v2pt_theory(p2, n, fc)?;
+    dm.v2pt_theory(p3, n, fd)?;
+    do_.v2pt_theory(p3, n, fd)?;
+    p4.v2pt_theory(p3, n, fd)?;
+
+    let holonomic = (p4.pos_from(o)? - p1.pos_from(o)?).to_matrix(n)?;
+
+    let sq = |l: Expr| x(l).powi(2);
+    let ia = inertia_principal(
+        fa,
+        (x(ma) / 12i64 * sq(la)).id(),
+        (x(ma) / 2i64 * sq(la)).id(),
+        (x(ma) / 12i64 * sq(la)).id(),
+    );
+    let ic = inertia_principal(
+        fc,
+        (x(mc) / 12i64 * sq(lc)).id(),
+        (x(mc) / 12i64 * sq(lc)).id(),
+        (x(mc) / 2i64 * sq(lc)).id(),
+    );
+    let id = inertia_principal(
+        fd,
+        (x(md) / 12i64 * sq(ld)).id(),
+        (x(md) / 12i64 * sq(ld)).id(),
+        (x(md) / 2i64 * sq(ld)).id(),
+    );
+    let lever = RigidBody::new("lever", ao, fa, ma, Inertia::new(ia, ao));
+    let u_arm = RigidBody::new("upper arm", co, fc, mc, Inertia::new(ic, co));
+    let l_arm = RigidBody::new("lower arm", do_, fd, md, Inertia::new(id, do_));
+
+    let grav_c = Load::force(&u_arm, x(mc) * g * n.z());
+    let grav_d = Load::force(&l_arm, x(md) * g * n.z());
+    let lever_resistance = Load::torque(fa, (-x(k) * q1 - x(c) * u1) * n.z());
+
+    // The biceps: a straight line from Cm to Dm.
+    let biceps_activation = FirstOrderActivationDeGroote2016::with_defaults(a, "biceps")?;
+    let biceps = MusculotendonDeGroote2016::with_defaults(a, "biceps", biceps_activation)?
+        .on_pathway(LinearPathway::new(cm, dm))?;
+
+    // The triceps: wrapped around the elbow by the custom pathway.
+    let triceps_pathway = ExtensorPathway::new(cm, dm, p3, fb.y(), -fc.z(), fd.z(), r, q4)?;
+    let triceps_activation = FirstOrderActivationDeGroote2016::with_defaults(a, "triceps")?;
+    let triceps = MusculotendonDeGroote2016::with_defaults(a, "triceps", triceps_activation)?
+        .on_pathway(triceps_pathway)?;
+
+    let mut loads = biceps.to_loads()?;
+    loads.extend(triceps.to_loads()?);
+    loads.extend([lever_resistance, grav_c, grav_d]);
+
+    let mut kane = KanesMethod::builder(n, [q1], [u1])
+        .kd_eqs([
+            a.sub(u1, a.dt(q1)),
+            a.sub(u2, a.dt(q2)),
+            a.sub(u3, a.dt(q3)),
+            a.sub(u4, a.dt(q4)),
+        ])
+        .q_dependent([q2, q3, q4])
+        .configuration_constraints(&holonomic)
+        .velocity_constraints(holonomic.dt())
+        .u_dependent([u2, u3, u4])
+        .constraint_solver(ConstraintSolver::Symbolic)
+        .build()?;
+    kane.kanes_equations(&[lever.into(), u_arm.into(), l_arm.into()], &loads)?;
+
+    let k_b = *biceps.equations.constants();
+    let k_t = *triceps.equations.constants();
+    let parameters = vec![
+        dx,
+        dy,
+        dz,
+        la,
+        lc,
+        ld,
+        ma,
+        mc,
+        md,
+        g,
+        k,
+        c,
+        r,
+        k_b.peak_isometric_force,
+        k_b.optimal_fiber_length,
+        k_b.tendon_slack_length,
+        k_t.peak_isometric_force,
+        k_t.optimal_fiber_length,
+        k_t.tendon_slack_length,
+    ];
+    Ok(ArmModel {
+        kane,
+        biceps,
+        triceps,
+        q: [q1, q2, q3, q4],
+        u: [u1, u2, u3, u4],
+        parameters,
+        holonomic,
+    })
+}
+
+/// The tutorial's parameter values, in [`ArmModel::parameters`] order.
+pub const PARAMETER_VALUES: [f64; 19] = [
+    0.31,
+    0.15,
+    -0.31,
+    0.2,
+    0.3,
+    0.3,
+    1.0,
+    2.3,
+    1.7,
+    9.81,
+    5.0,
+    0.5,
+    0.03,
+    500.0,
+    0.6 * 0.3,
+    0.55 * 0.3,
+    500.0,
+    0.6 * 0.3,
+    0.65 * 0.3,
+];
