@@ -29,8 +29,9 @@ use crate::error::{MechError, Result};
 use crate::frame::Frame;
 use crate::loads::Load;
 use crate::matrix::Matrix;
+use crate::rotation::dot3;
 use crate::solve::solve;
-use crate::vector::Vector;
+use crate::vector::{Parts, Vector};
 use crate::world::World;
 
 /// How the dependent speeds are eliminated from Kane's equations.
@@ -627,39 +628,49 @@ impl<'w> KanesMethod<'w> {
             }
         }
 
+        let mut dots = DotMemo::new(n_frame);
         // Fr.
         let mut fr_terms: Vec<Vec<Expr>> = vec![Vec::new(); o];
         for (k, f) in load_vec.iter().enumerate() {
-            for (j, pv) in partials[n_body_vel + k].iter().enumerate() {
-                if !pv.is_zero() && !f.is_zero() {
-                    fr_terms[j].push(pv.dot(f)?);
+            let f_id = dots.id(f);
+            let pv = &partials[n_body_vel + k];
+            let pv_id = dots.ids(pv);
+            for j in 0..o {
+                if !pv[j].is_zero() && !f.is_zero() {
+                    fr_terms[j].push(dots.dot((&pv[j], pv_id[j]), (f, f_id))?);
                 }
             }
         }
         let fr: Vec<Expr> = fr_terms.into_iter().map(|t| a.sum(t)).collect();
 
         // Fr*: MM (upper triangle, mirrored: the inertia dyadic is symmetric) and nonMM.
-        let mut mm_terms: Vec<Vec<Expr>> = vec![Vec::new(); o * o];
+        // MM entries as (coefficient, dot product) pairs; equal dot products recur across bodies
+        // (a chain's ∂v/∂u_j is the same vector for every body beyond link j), so they are
+        // memoised and their coefficients summed: Σ_d (Σ m)·d.
+        let mut mm_terms: Vec<Vec<(Expr, Expr)>> = vec![Vec::new(); o * o];
         let mut nonmm_terms: Vec<Vec<Expr>> = vec![Vec::new(); o];
         let mut k = 0;
         for t in &terms {
             let v = &vel_vecs[k];
             let pv = &partials[k];
+            let pv_id = dots.ids(pv);
             k += 1;
             let acc = in_frame(t.acc.subs(&s2), n_frame)?;
             let mdot = a.subs(a.dt(t.mass), &s2);
             let force = v.scale(mdot) + acc.scale(t.mass);
+            let force_id = dots.id(&force);
             for j in 0..o {
                 if pv[j].is_zero() {
                     continue;
                 }
                 for kk in j..o {
                     if !pv[kk].is_zero() {
-                        mm_terms[j * o + kk].push(a.mul(t.mass, pv[j].dot(&pv[kk])?));
+                        mm_terms[j * o + kk]
+                            .push((t.mass, dots.dot((&pv[j], pv_id[j]), (&pv[kk], pv_id[kk]))?));
                     }
                 }
                 if !force.is_zero() {
-                    nonmm_terms[j].push(force.dot(&pv[j])?);
+                    nonmm_terms[j].push(dots.dot((&force, force_id), (&pv[j], pv_id[j]))?);
                 }
             }
             if let (Some(_), Some(alpha), Some(inertia), Some(inertia_dt)) =
@@ -667,6 +678,7 @@ impl<'w> KanesMethod<'w> {
             {
                 let w = &vel_vecs[k];
                 let pw = &partials[k];
+                let pw_id = dots.ids(pw);
                 k += 1;
                 let alpha = alpha.subs(&s2);
                 let idt = inertia_dt.dot(w)?.subs(&s2);
@@ -682,17 +694,20 @@ impl<'w> KanesMethod<'w> {
                         }
                     })
                     .collect::<Result<_>>()?;
+                let ipw_id = dots.ids(&ipw);
+                let torque_id = dots.id(&torque);
                 for j in 0..o {
                     if pw[j].is_zero() {
                         continue;
                     }
                     for kk in j..o {
                         if !pw[kk].is_zero() {
-                            mm_terms[j * o + kk].push(ipw[j].dot(&pw[kk])?);
+                            let d = dots.dot((&ipw[j], ipw_id[j]), (&pw[kk], pw_id[kk]))?;
+                            mm_terms[j * o + kk].push((a.int(1), d));
                         }
                     }
                     if !torque.is_zero() {
-                        nonmm_terms[j].push(torque.dot(&pw[j])?);
+                        nonmm_terms[j].push(dots.dot((&torque, torque_id), (&pw[j], pw_id[j]))?);
                     }
                 }
             }
@@ -700,7 +715,7 @@ impl<'w> KanesMethod<'w> {
         let mut mm = vec![a.int(0); o * o];
         for j in 0..o {
             for kk in j..o {
-                let s = a.sum(std::mem::take(&mut mm_terms[j * o + kk]));
+                let s = grouped_sum(a, std::mem::take(&mut mm_terms[j * o + kk]));
                 mm[j * o + kk] = s;
                 mm[kk * o + j] = s;
             }
@@ -920,6 +935,92 @@ impl<'w> KanesMethod<'w> {
     pub fn constraint_solver(&self) -> ConstraintSolver {
         self.solver
     }
+}
+
+/// Memoised dot products of vectors: each distinct vector (by its parts) gets an id once, its
+/// components in the inertial frame are computed once, and products are memoised by id pair. Two
+/// vectors in one and the same frame are multiplied there (so a link's `∂v·∂v` is exactly `l²`);
+/// others through their inertial components (three products instead of a frame-pair DCM).
+struct DotMemo<'w> {
+    frame: Frame<'w>,
+    ids: FxHashMap<Parts, u32>,
+    inertial: Vec<Option<Option<[Expr; 3]>>>,
+    memo: FxHashMap<(u32, u32), Expr>,
+}
+
+impl<'w> DotMemo<'w> {
+    fn new(frame: Frame<'w>) -> DotMemo<'w> {
+        DotMemo {
+            frame,
+            ids: FxHashMap::default(),
+            inertial: Vec::new(),
+            memo: FxHashMap::default(),
+        }
+    }
+
+    fn id(&mut self, v: &Vector<'w>) -> u32 {
+        match self.ids.get(&v.parts) {
+            Some(&id) => id,
+            None => {
+                let id = self.ids.len() as u32;
+                self.ids.insert(v.parts.clone(), id);
+                self.inertial.push(None);
+                id
+            }
+        }
+    }
+
+    fn ids(&mut self, vs: &[Vector<'w>]) -> Vec<u32> {
+        vs.iter().map(|v| self.id(v)).collect()
+    }
+
+    /// The components in the inertial frame, `None` if some part's frame is not connected to it.
+    fn inertial(&mut self, v: &Vector<'w>, id: u32) -> Result<Option<[Expr; 3]>> {
+        if let Some(c) = self.inertial[id as usize] {
+            return Ok(c);
+        }
+        let c = match v.components_in(self.frame) {
+            Ok(c) => Some(c),
+            Err(MechError::NoOrientationPath { .. }) => None,
+            Err(e) => return Err(e),
+        };
+        self.inertial[id as usize] = Some(c);
+        Ok(c)
+    }
+
+    fn dot(&mut self, x: (&Vector<'w>, u32), y: (&Vector<'w>, u32)) -> Result<Expr> {
+        if let Some(&d) = self.memo.get(&(x.1, y.1)) {
+            return Ok(d);
+        }
+        let (xp, yp) = (&x.0.parts, &y.0.parts);
+        let same_frame = xp.len() == 1 && yp.len() == 1 && xp[0].0 == yp[0].0;
+        let d = if same_frame {
+            x.0.dot(y.0)?
+        } else {
+            match (self.inertial(x.0, x.1)?, self.inertial(y.0, y.1)?) {
+                (Some(cx), Some(cy)) => dot3(self.frame.w.arena(), &cx, &cy),
+                _ => x.0.dot(y.0)?,
+            }
+        };
+        self.memo.insert((x.1, y.1), d);
+        Ok(d)
+    }
+}
+
+/// `Σ cᵢ dᵢ` with the coefficients of equal `dᵢ` summed first (first-appearance order).
+fn grouped_sum(a: &Arena, terms: Vec<(Expr, Expr)>) -> Expr {
+    let mut index: FxHashMap<Expr, usize> = FxHashMap::default();
+    let mut groups: Vec<(Expr, Vec<Expr>)> = Vec::new();
+    for (c, d) in terms {
+        match index.get(&d) {
+            Some(&k) => groups[k].1.push(c),
+            None => {
+                index.insert(d, groups.len());
+                groups.push((d, vec![c]));
+            }
+        }
+    }
+    a.sum(groups.into_iter().map(|(d, cs)| a.mul(a.sum(cs), d)))
 }
 
 /// Substitutes in many vectors with one walk.
