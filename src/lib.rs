@@ -24,6 +24,7 @@ pub mod native;
 pub mod plot;
 pub mod simulate;
 pub mod trajectory;
+pub mod tutorial;
 
 pub use compile::CompiledModel;
 pub use error::Error;
