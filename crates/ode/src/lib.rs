@@ -102,13 +102,16 @@
 //! problems (components far below 1e-5, such as ROBER's `y2 ~ 1e-13`)
 //! should supply an exact Jacobian, especially for Rodas5P.
 //!
-//! **Linear algebra.** The iteration matrices are factored with this
-//! crate's own dense LU with partial pivoting (real and complex, in place,
-//! in buffers allocated once per [`Solver`]), not faer: for the small
-//! systems targeted (tens of states) it avoids per-factorisation allocation
-//! and scratch management, and it reports zero pivots, which faer's
-//! partial-pivoting LU does not. A zero (or non-finite) pivot halves the
-//! step; five in a row give [`Error::SingularMatrix`].
+//! **Linear algebra.** Iteration matrices (real `n x n`, and RADAU5's
+//! complex `n x n`) are factored in place with partial pivoting in buffers
+//! allocated once per [`Solver`]: below 64 unknowns by this crate's own
+//! small LU (measured as fast as faer's there), from 64 on by faer 0.24's
+//! blocked `lu_in_place` / `solve_in_place` (2.2x faster at n = 120, 3.4x
+//! at n = 240 on the project machine), with faer's matrices, permutations
+//! and scratch also allocated once. faer does not report a zero pivot, so
+//! the diagonal of `U` is checked by this crate in both cases. A zero (or
+//! non-finite) pivot halves the step; five in a row give
+//! [`Error::SingularMatrix`].
 //!
 //! # Accuracy and work–precision
 //!

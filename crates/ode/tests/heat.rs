@@ -26,7 +26,13 @@ impl System for Heat {
 
 #[test]
 fn heat_equation_with_fd_jacobian() {
-    let n = 40;
+    // n = 80 takes the faer LU path (n >= 64), n = 40 the small one.
+    for n in [40, 80] {
+        heat(n);
+    }
+}
+
+fn heat(n: usize) {
     let dx = 1.0 / (n + 1) as f64;
     let pi = std::f64::consts::PI;
     // Semi-discrete eigenpair: u_i = sin(pi x_i), lambda = -4/dx^2 sin^2(pi dx / 2).
@@ -64,7 +70,7 @@ fn heat_equation_with_fd_jacobian() {
         // ~1.5 digits short of rtol on the Test Set, see stiff_accuracy).
         assert!(err < 100.0 * rtol, "{m:?}: {err}");
         // Stiffness handled: far fewer steps than an explicit method's
-        // stability limit would need (t1 |lambda_max| / 3.3 ~ 200).
+        // stability limit would need (t1 |lambda_max| / 3.3 ~ 200 for n = 40).
         assert!(
             sol.stats.naccept < 150,
             "{m:?}: {} steps",
