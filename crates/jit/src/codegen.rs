@@ -1,9 +1,15 @@
 //! Cranelift code generation for one IR [`Function`], scalar or two-lane (`f64x2`).
 //!
 //! Generated signature (the platform C convention): `fn(inputs: *const *const f64,
-//! outputs: *const *mut f64)`. `inputs[i]` points at input array `i`, `outputs[j]` at output array
-//! `j`. In the two-lane variant element `k` of every array is the pair at `[2k, 2k + 1]` (lane 0,
-//! lane 1), so an array of `n` elements holds `2n` doubles.
+//! outputs: *const *mut f64, scratch: *mut f64)`. `inputs[i]` points at input array `i`,
+//! `outputs[j]` at output array `j`. In the two-lane variant element `k` of every array is the pair
+//! at `[2k, 2k + 1]` (lane 0, lane 1), so an array of `n` elements holds `2n` doubles.
+//!
+//! A large function is split into *chunks* of consecutive instructions, each its own machine
+//! function, called in order with the same arguments: register allocation is superlinear in
+//! function size, and chunks keep a 10⁵-operation kernel within the compile budget. A value
+//! computed in one chunk and used in a later one goes through `scratch` (its slot, one element
+//! wide); constants and loads are simply repeated in each chunk that uses them.
 
 use cranelift_codegen::Context;
 use cranelift_codegen::ir::condcodes::FloatCC;
@@ -13,6 +19,8 @@ use cranelift_codegen::ir::{
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
 use cranelift_module::{FuncId, Linkage, Module};
+use std::ops::Range;
+
 use sinew_sym::{Cmp, FxHashMap};
 
 use crate::error::{JitError, Result};
@@ -39,19 +47,73 @@ enum Callee {
     SinCos,
 }
 
-/// Declares, defines and returns the id of a function computing `f`.
+/// How a function is cut into chunks.
+pub(crate) struct Plan {
+    /// Instruction ranges, in order.
+    pub(crate) chunks: Vec<Range<usize>>,
+    /// Scratch slot of each value used outside its chunk.
+    slot: Vec<Option<u32>>,
+    /// Number of scratch slots.
+    pub(crate) scratch_len: usize,
+}
+
+/// Cuts `f` into chunks of about `chunk` instructions (never between a `sincos` and its `cos.of`).
+pub(crate) fn plan(f: &Function, chunk: usize) -> Plan {
+    let n = f.insts.len();
+    let mut chunks = Vec::new();
+    let mut start = 0;
+    while start < n {
+        let mut end = (start + chunk.max(1)).min(n);
+        if end < n && matches!(f.insts[end], Inst::CosOf(_)) {
+            end += 1;
+        }
+        chunks.push(start..end);
+        start = end;
+    }
+    if chunks.is_empty() {
+        chunks.push(0..0);
+    }
+    let mut chunk_of = vec![0u32; n];
+    for (c, r) in chunks.iter().enumerate() {
+        chunk_of[r.clone()].fill(c as u32);
+    }
+    let mut slot = vec![None; n];
+    let mut scratch_len = 0u32;
+    for (i, inst) in f.insts.iter().enumerate() {
+        inst.for_each_arg(|a| {
+            let a = a.index();
+            let leaf = matches!(f.insts[a], Inst::Const(_) | Inst::Load { .. });
+            // A projection's operand is its own sincos, always in the same chunk.
+            if !leaf && chunk_of[a] != chunk_of[i] && slot[a].is_none() {
+                slot[a] = Some(scratch_len);
+                scratch_len += 1;
+            }
+        });
+    }
+    Plan {
+        chunks,
+        slot,
+        scratch_len: scratch_len as usize,
+    }
+}
+
+/// Declares, defines and returns the id of the machine function computing chunk `c` of `f`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn define(
     module: &mut JITModule,
     ctx: &mut Context,
     fctx: &mut FunctionBuilderContext,
     f: &Function,
+    plan: &Plan,
+    c: usize,
     symbol: &str,
     lanes: Lanes,
 ) -> Result<FuncId> {
     let ptr = module.target_config().pointer_type();
     let mut sig = module.make_signature();
-    sig.params.push(AbiParam::new(ptr));
-    sig.params.push(AbiParam::new(ptr));
+    for _ in 0..3 {
+        sig.params.push(AbiParam::new(ptr));
+    }
     let id = module
         .declare_function(symbol, Linkage::Local, &sig)
         .map_err(codegen_err)?;
@@ -67,7 +129,7 @@ pub(crate) fn define(
             ptr,
             lanes,
         };
-        e.body(f)?;
+        e.body(f, plan, c)?;
         b.finalize(module.target_config());
     }
     module.define_function(id, ctx).map_err(|err| match err {
@@ -76,10 +138,6 @@ pub(crate) fn define(
     })?;
     module.clear_context(ctx);
     Ok(id)
-}
-
-fn get(vals: &[CValue], x: crate::ir::Value) -> CValue {
-    vals[x.index()]
 }
 
 struct Emitter<'a, 'b, 'm> {
@@ -191,57 +249,74 @@ impl Emitter<'_, '_, '_> {
         }
     }
 
-    fn body(&mut self, f: &Function) -> Result<()> {
+    fn body(&mut self, f: &Function, plan: &Plan, c: usize) -> Result<()> {
         let entry = self.b.create_block();
         self.b.append_block_params_for_function_params(entry);
         self.b.switch_to_block(entry);
         self.b.seal_block(entry);
-        let (in_pp, out_pp) = {
+        let (in_pp, out_pp, scratch) = {
             let p = self.b.block_params(entry);
-            (p[0], p[1])
+            (p[0], p[1], p[2])
         };
         let table_flags = MemFlagsData::trusted().with_readonly();
         let load_flags = self.elem_flags().with_readonly();
         let store_flags = self.elem_flags();
         let (ty, stride) = (self.ty(), self.stride());
+        let range = plan.chunks[c].clone();
 
         // Stores happen right after the stored value is defined, to keep live ranges short.
-        let mut stores: Vec<Vec<(usize, usize)>> = vec![Vec::new(); f.insts.len()];
+        let mut stores: FxHashMap<usize, Vec<(usize, usize)>> = FxHashMap::default();
         for (j, res) in f.results.iter().enumerate() {
             for (k, v) in res.iter().enumerate() {
-                stores[v.index()].push((j, k));
+                if range.contains(&v.index()) {
+                    stores.entry(v.index()).or_default().push((j, k));
+                }
             }
         }
         let mut in_ptr: Vec<Option<CValue>> = vec![None; f.inputs.len()];
         let mut out_ptr: Vec<Option<CValue>> = vec![None; f.outputs.len()];
-        let mut vals: Vec<CValue> = Vec::with_capacity(f.insts.len());
+        // Values available in this chunk: defined here, or brought in (leaf or scratch).
+        let mut vals: FxHashMap<usize, CValue> = FxHashMap::default();
         let cc = |c: Cmp| match c {
             Cmp::Lt => FloatCC::LessThan,
             Cmp::Le => FloatCC::LessThanOrEqual,
             Cmp::Gt => FloatCC::GreaterThan,
             Cmp::Ge => FloatCC::GreaterThanOrEqual,
         };
-        let mut i = 0;
-        while i < f.insts.len() {
-            let value = match f.insts[i] {
-                Inst::Const(F64(c)) => self.constant(c),
-                Inst::Load { array, index } => {
-                    let a = array as usize;
-                    let p = match in_ptr[a] {
-                        Some(p) => p,
-                        None => {
-                            let p = self
-                                .b
-                                .ins()
-                                .load(self.ptr, table_flags, in_pp, 8 * a as i32);
-                            in_ptr[a] = Some(p);
-                            p
-                        }
-                    };
-                    self.b.ins().load(ty, load_flags, p, stride * index as i32)
+        let no_stores: Vec<(usize, usize)> = Vec::new();
+        let mut i = range.start;
+        while i < range.end {
+            let inst = f.insts[i];
+            let mut args: [CValue; 4] = [CValue::from_u32(0); 4];
+            let mut nargs = 0;
+            let mut arg_err = None;
+            inst.for_each_arg(|a| {
+                if matches!(inst, Inst::CosOf(_)) {
+                    return;
                 }
-                Inst::Unary(op, a) => {
-                    let a = get(&vals, a);
+                match self.operand(f, plan, &range, &mut vals, &mut in_ptr, in_pp, scratch, a) {
+                    Ok(v) => args[nargs] = v,
+                    Err(e) => arg_err = Some(e),
+                }
+                nargs += 1;
+            });
+            if let Some(e) = arg_err {
+                return Err(e);
+            }
+            let value = match inst {
+                Inst::Const(F64(x)) => self.constant(x),
+                Inst::Load { array, index } => self.load_input(
+                    &mut in_ptr,
+                    in_pp,
+                    array as usize,
+                    index as usize,
+                    ty,
+                    stride,
+                    table_flags,
+                    load_flags,
+                ),
+                Inst::Unary(op, _) => {
+                    let a = args[0];
                     match op {
                         UnaryOp::Neg => self.b.ins().fneg(a),
                         UnaryOp::Abs => self.b.ins().fabs(a),
@@ -258,8 +333,8 @@ impl Emitter<'_, '_, '_> {
                         }
                     }
                 }
-                Inst::Binary(op, a, c) => {
-                    let (a, c) = (get(&vals, a), get(&vals, c));
+                Inst::Binary(op, ..) => {
+                    let (a, c) = (args[0], args[1]);
                     let ins = self.b.ins();
                     match op {
                         BinaryOp::Add => ins.fadd(a, c),
@@ -270,43 +345,145 @@ impl Emitter<'_, '_, '_> {
                         BinaryOp::Max => ins.fmax(a, c),
                     }
                 }
-                Inst::Call(g, a) => {
-                    let a = get(&vals, a);
-                    self.call(Callee::One(math::symbol(g)), &[a])?[0]
-                }
-                Inst::Call2(g, a, c) => {
-                    let (a, c) = (get(&vals, a), get(&vals, c));
-                    self.call(Callee::Two(math::symbol2(g)), &[a, c])?[0]
-                }
-                Inst::SinCos(a) => {
-                    let a = get(&vals, a);
-                    let r = self.call(Callee::SinCos, &[a])?;
+                Inst::Call(g, _) => self.call(Callee::One(math::symbol(g)), &args[..1])?[0],
+                Inst::Call2(g, ..) => self.call(Callee::Two(math::symbol2(g)), &args[..2])?[0],
+                Inst::SinCos(_) => {
+                    let r = self.call(Callee::SinCos, &args[..1])?;
                     // The sine is this value; the cosine is the `cos.of` right after.
-                    vals.push(r[0]);
-                    self.store_all(&stores[i], &mut out_ptr, out_pp, r[0], store_flags);
+                    self.define_value(
+                        i,
+                        r[0],
+                        plan,
+                        &mut vals,
+                        scratch,
+                        stores.get(&i).unwrap_or(&no_stores),
+                        &mut out_ptr,
+                        out_pp,
+                        store_flags,
+                    );
                     i += 1;
                     debug_assert!(matches!(f.insts[i], Inst::CosOf(_)));
                     r[1]
                 }
                 Inst::CosOf(_) => unreachable!("cos.of follows its sincos"),
-                Inst::Select {
-                    cmp,
-                    lhs,
-                    rhs,
-                    then,
-                    otherwise,
-                } => {
-                    let c = self.b.ins().fcmp(cc(cmp), get(&vals, lhs), get(&vals, rhs));
-                    let (t, o) = (get(&vals, then), get(&vals, otherwise));
-                    self.choose(c, t, o)
+                Inst::Select { cmp, .. } => {
+                    let cond = self.b.ins().fcmp(cc(cmp), args[0], args[1]);
+                    self.choose(cond, args[2], args[3])
                 }
             };
-            vals.push(value);
-            self.store_all(&stores[i], &mut out_ptr, out_pp, value, store_flags);
+            self.define_value(
+                i,
+                value,
+                plan,
+                &mut vals,
+                scratch,
+                stores.get(&i).unwrap_or(&no_stores),
+                &mut out_ptr,
+                out_pp,
+                store_flags,
+            );
             i += 1;
         }
         self.b.ins().return_(&[]);
         Ok(())
+    }
+
+    /// Records `value` as the result of instruction `i`: stores it to its outputs and, if a later
+    /// chunk uses it, to its scratch slot.
+    #[allow(clippy::too_many_arguments)]
+    fn define_value(
+        &mut self,
+        i: usize,
+        value: CValue,
+        plan: &Plan,
+        vals: &mut FxHashMap<usize, CValue>,
+        scratch: CValue,
+        stores: &[(usize, usize)],
+        out_ptr: &mut [Option<CValue>],
+        out_pp: CValue,
+        store_flags: MemFlagsData,
+    ) {
+        vals.insert(i, value);
+        self.store_all(stores, out_ptr, out_pp, value, store_flags);
+        if let Some(k) = plan.slot[i] {
+            let (off, flags) = (self.stride() * k as i32, self.elem_flags());
+            self.b.ins().store(flags, value, scratch, off);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn load_input(
+        &mut self,
+        in_ptr: &mut [Option<CValue>],
+        in_pp: CValue,
+        a: usize,
+        index: usize,
+        ty: Type,
+        stride: i32,
+        table_flags: MemFlagsData,
+        load_flags: MemFlagsData,
+    ) -> CValue {
+        let p = match in_ptr[a] {
+            Some(p) => p,
+            None => {
+                let p = self
+                    .b
+                    .ins()
+                    .load(self.ptr, table_flags, in_pp, 8 * a as i32);
+                in_ptr[a] = Some(p);
+                p
+            }
+        };
+        self.b.ins().load(ty, load_flags, p, stride * index as i32)
+    }
+
+    /// The machine value of operand `a`: defined in this chunk, or a constant or load repeated
+    /// here, or read from scratch.
+    #[allow(clippy::too_many_arguments)]
+    fn operand(
+        &mut self,
+        f: &Function,
+        plan: &Plan,
+        range: &Range<usize>,
+        vals: &mut FxHashMap<usize, CValue>,
+        in_ptr: &mut [Option<CValue>],
+        in_pp: CValue,
+        scratch: CValue,
+        a: crate::ir::Value,
+    ) -> Result<CValue> {
+        let ai = a.index();
+        if let Some(&v) = vals.get(&ai) {
+            return Ok(v);
+        }
+        debug_assert!(!range.contains(&ai), "operand defined later in its chunk");
+        let v = match f.insts[ai] {
+            Inst::Const(F64(x)) => self.constant(x),
+            Inst::Load { array, index } => {
+                let (ty, stride) = (self.ty(), self.stride());
+                let table_flags = MemFlagsData::trusted().with_readonly();
+                let load_flags = self.elem_flags().with_readonly();
+                self.load_input(
+                    in_ptr,
+                    in_pp,
+                    array as usize,
+                    index as usize,
+                    ty,
+                    stride,
+                    table_flags,
+                    load_flags,
+                )
+            }
+            _ => {
+                let k = plan.slot[ai]
+                    .ok_or_else(|| codegen_err("value crosses chunks without a slot"))?;
+                let flags = self.elem_flags().with_readonly();
+                let ty = self.ty();
+                let off = self.stride() * k as i32;
+                self.b.ins().load(ty, flags, scratch, off)
+            }
+        };
+        vals.insert(ai, v);
+        Ok(v)
     }
 
     fn store_all(

@@ -11,25 +11,30 @@ use cranelift_codegen::isa::OwnedTargetIsa;
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::FunctionBuilderContext;
 use cranelift_jit::{JITBuilder, JITModule};
-use cranelift_module::{Module, default_libcall_names};
+use cranelift_module::{FuncId, Module, default_libcall_names};
 use sinew_sym::Arena;
 
-use crate::codegen::{Lanes, codegen_err, define};
+use crate::codegen::{Lanes, Plan, codegen_err, define, plan};
 use crate::error::{JitError, Result};
 use crate::interp::check_arrays;
-use crate::ir::{ArrayDecl, Ir};
+use crate::ir::{ArrayDecl, Function, Ir};
 use crate::math;
 use crate::spec::KernelSpec;
 
-/// The machine-level signature of every compiled function (the platform's C convention):
-/// `inputs[i]` points at the first element of input array `i`, `outputs[j]` at output array `j`.
+/// The machine-level signature of every compiled chunk (the platform's C convention):
+/// `inputs[i]` points at the first element of input array `i`, `outputs[j]` at output array `j`,
+/// `scratch` at [`Kernel::scratch_len`] elements of scratch memory.
 ///
 /// The main function takes the kernel's input arrays followed by the parameter cache; the prelude
 /// takes the same input arrays (it reads only the constant ones) and writes the cache as its only
-/// output. In the two-lane variants every array element is a pair of doubles (lane 0, lane 1), so
-/// an array of `n` elements spans `2n` doubles. The function reads every input element it needs,
-/// writes every output element, and touches nothing else.
-pub type RawKernelFn = unsafe extern "C" fn(inputs: *const *const f64, outputs: *const *mut f64);
+/// output. Each is a sequence of chunks (one for small kernels) called in order with the same
+/// arguments; values cross chunks through `scratch`. In the two-lane variants every array element
+/// (scratch included) is a pair of doubles (lane 0, lane 1), so `n` elements span `2n` doubles.
+/// The code reads the input elements it needs, writes every output element and its scratch slots,
+/// and touches nothing else. Callers never need this: [`Kernel::eval`] and [`Evaluator`] are the
+/// safe interface.
+pub type RawKernelFn =
+    unsafe extern "C" fn(inputs: *const *const f64, outputs: *const *mut f64, scratch: *mut f64);
 
 /// Code-generation choices.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -39,6 +44,9 @@ pub struct CompileOptions {
     pub x2: bool,
     /// Run Cranelift's IR verifier (default: on in debug builds, off in release builds).
     pub verifier: bool,
+    /// Functions longer than this many IR instructions are split into chunks of this size
+    /// (default 4096), bounding register-allocation time for huge kernels.
+    pub chunk: usize,
 }
 
 impl Default for CompileOptions {
@@ -46,9 +54,13 @@ impl Default for CompileOptions {
         CompileOptions {
             x2: false,
             verifier: cfg!(debug_assertions),
+            chunk: DEFAULT_CHUNK,
         }
     }
 }
+
+/// The default [`CompileOptions::chunk`].
+pub const DEFAULT_CHUNK: usize = 4096;
 
 /// A JIT-compiled kernel. Cloning is cheap (a reference count); the machine code is freed when the
 /// last clone (and the last [`Evaluator`]) drops. `Send + Sync`: one kernel serves many threads.
@@ -59,10 +71,14 @@ pub struct Kernel {
 
 struct Compiled {
     ir: Ir,
-    prelude: Option<RawKernelFn>,
-    main: RawKernelFn,
-    prelude_x2: Option<RawKernelFn>,
-    main_x2: Option<RawKernelFn>,
+    /// Chunks of the prelude (empty if it computes nothing) and of the main function, scalar and
+    /// two-lane (the latter empty unless compiled).
+    prelude: Vec<RawKernelFn>,
+    main: Vec<RawKernelFn>,
+    prelude_x2: Vec<RawKernelFn>,
+    main_x2: Vec<RawKernelFn>,
+    /// Scratch elements any chunk sequence needs (prelude and main run one after the other).
+    scratch_len: usize,
     /// Owns the executable memory the pointers above point into.
     module: Mutex<Option<JITModule>>,
 }
@@ -124,42 +140,49 @@ impl Kernel {
         let mut ctx = module.make_context();
         let mut fctx = FunctionBuilderContext::new();
         let has_prelude = !ir.prelude.is_empty();
-        let mut ids = Vec::new();
+        let prelude_plan = plan(&ir.prelude, options.chunk);
+        let main_plan = plan(&ir.main, options.chunk);
+        let scratch_len = prelude_plan.scratch_len.max(main_plan.scratch_len);
         let variants: &[Lanes] = if options.x2 {
             &[Lanes::One, Lanes::Two]
         } else {
             &[Lanes::One]
         };
+        let mut ids: Vec<(Vec<FuncId>, Vec<FuncId>)> = Vec::new();
         for &lanes in variants {
             let suffix = if lanes == Lanes::Two { "_x2" } else { "" };
-            let prelude = if has_prelude {
-                let name = format!("{}{suffix}", ir.prelude.name);
-                Some(define(
-                    &mut module,
-                    &mut ctx,
-                    &mut fctx,
-                    &ir.prelude,
-                    &name,
-                    lanes,
-                )?)
-            } else {
-                None
+            let mut chunks = |f: &Function, p: &Plan| -> Result<Vec<FuncId>> {
+                (0..p.chunks.len())
+                    .map(|c| {
+                        let name = format!("{}{suffix}_c{c}", f.name);
+                        define(&mut module, &mut ctx, &mut fctx, f, p, c, &name, lanes)
+                    })
+                    .collect()
             };
-            let name = format!("{}{suffix}", ir.main.name);
-            let main = define(&mut module, &mut ctx, &mut fctx, &ir.main, &name, lanes)?;
+            let prelude = if has_prelude {
+                chunks(&ir.prelude, &prelude_plan)?
+            } else {
+                Vec::new()
+            };
+            let main = chunks(&ir.main, &main_plan)?;
             ids.push((prelude, main));
         }
         module.finalize_definitions().map_err(codegen_err)?;
-        let get = |id| {
-            let p = module.get_finalized_function(id);
-            // SAFETY: `id` was defined by `define` with exactly the signature `RawKernelFn`
-            // describes (two pointer arguments, no result, the module's default C convention).
-            unsafe { std::mem::transmute::<*const u8, RawKernelFn>(p) }
+        let get = |ids: &[FuncId]| -> Vec<RawKernelFn> {
+            ids.iter()
+                .map(|&id| {
+                    let p = module.get_finalized_function(id);
+                    // SAFETY: `id` was defined by `define` with exactly the signature
+                    // `RawKernelFn` describes (three pointer arguments, no result, the module's
+                    // default C convention).
+                    unsafe { std::mem::transmute::<*const u8, RawKernelFn>(p) }
+                })
+                .collect()
         };
-        let (prelude, main) = (ids[0].0.map(get), get(ids[0].1));
+        let (prelude, main) = (get(&ids[0].0), get(&ids[0].1));
         let (prelude_x2, main_x2) = match ids.get(1) {
-            Some(&(p, m)) => (p.map(get), Some(get(m))),
-            None => (None, None),
+            Some((p, m)) => (get(p), get(m)),
+            None => (Vec::new(), Vec::new()),
         };
         Ok(Kernel {
             inner: Arc::new(Compiled {
@@ -168,6 +191,7 @@ impl Kernel {
                 main,
                 prelude_x2,
                 main_x2,
+                scratch_len,
                 module: Mutex::new(Some(module)),
             }),
         })
@@ -190,7 +214,18 @@ impl Kernel {
 
     /// True if the two-lane variant was compiled.
     pub fn has_x2(&self) -> bool {
-        self.inner.main_x2.is_some()
+        !self.inner.main_x2.is_empty()
+    }
+
+    /// Number of scratch elements the compiled chunks exchange values through (0 for kernels
+    /// small enough to be one chunk).
+    pub fn scratch_len(&self) -> usize {
+        self.inner.scratch_len
+    }
+
+    /// Number of machine functions (chunks) of the prelude and of the main function.
+    pub fn chunks(&self) -> (usize, usize) {
+        (self.inner.prelude.len(), self.inner.main.len())
     }
 
     /// Evaluates once: checks array counts and lengths, runs the prelude into a temporary cache,
@@ -201,10 +236,13 @@ impl Kernel {
         check_arrays("input", ir.inputs(), inputs.iter().map(|a| a.len()))?;
         check_arrays("output", ir.outputs(), outputs.iter().map(|a| a.len()))?;
         let mut cache = vec![0.0; ir.cache_len()];
+        let mut scratch = vec![0.0; self.inner.scratch_len];
         let ins = inputs.iter().map(|a| a.as_ptr());
         let outs = outputs.iter_mut().map(|a| a.as_mut_ptr());
-        // SAFETY: the lengths were checked against the declarations the code was generated from.
-        unsafe { run(self.inner.prelude, self.inner.main, ins, &mut cache, outs) };
+        let k = &self.inner;
+        // SAFETY: the lengths were checked against the declarations the code was generated from;
+        // cache and scratch have the lengths the code was generated for.
+        unsafe { run(&k.prelude, &k.main, ins, &mut cache, &mut scratch, outs) };
         Ok(())
     }
 
@@ -254,6 +292,7 @@ impl Kernel {
                 .map(|d| vec![0.0; d.len].into())
                 .collect(),
             cache: vec![0.0; ir.cache_len()].into(),
+            scratch: vec![0.0; self.inner.scratch_len].into(),
             stale: true,
         }
     }
@@ -277,6 +316,7 @@ impl Kernel {
                 .map(|d| vec![[0.0; 2]; d.len].into())
                 .collect(),
             cache: vec![[0.0; 2]; ir.cache_len()].into(),
+            scratch: vec![[0.0; 2]; self.inner.scratch_len].into(),
             stale: true,
         })
     }
@@ -302,26 +342,30 @@ fn with_table<T, R>(
     }
 }
 
-/// Runs the prelude (if any) into `cache`, then the main function.
+/// Runs the prelude chunks (if any) into `cache`, then the main chunks.
 ///
 /// # Safety
 /// `ins` and `outs` must point at arrays of exactly the lengths the functions were compiled for
-/// (in the lane layout they were compiled for), `cache` must have the cache length, and none of the
-/// output arrays may overlap an input array or each other.
+/// (in the lane layout they were compiled for), `cache` and `scratch` must have the lengths the
+/// code was compiled for, and no output array may overlap an input array or another output.
 unsafe fn run<T>(
-    prelude: Option<RawKernelFn>,
-    main: RawKernelFn,
+    prelude: &[RawKernelFn],
+    main: &[RawKernelFn],
     ins: impl ExactSizeIterator<Item = *const T> + Clone,
     cache: &mut [T],
+    scratch: &mut [T],
     outs: impl ExactSizeIterator<Item = *mut T>,
 ) {
-    if let Some(p) = prelude {
+    let scratch = scratch.as_mut_ptr() as *mut f64;
+    if !prelude.is_empty() {
         let cache_ptr = cache.as_mut_ptr() as *mut f64;
         with_table(ins.clone().map(|p| p as *const f64), |it| {
             with_table(std::iter::once(cache_ptr as *const f64), |ot| {
-                // SAFETY: per this function's contract; the prelude reads the inputs and writes
-                // only the cache.
-                unsafe { p(it, ot as *const *mut f64) }
+                for chunk in prelude {
+                    // SAFETY: per this function's contract; the prelude reads the inputs and
+                    // writes only the cache and scratch.
+                    unsafe { chunk(it, ot as *const *mut f64, scratch) }
+                }
             })
         });
     }
@@ -331,9 +375,11 @@ unsafe fn run<T>(
         .chain(std::iter::once(cache_ptr));
     with_table(ExactChain(all_ins), |it| {
         with_table(outs.map(|p| p as *const f64), |ot| {
-            // SAFETY: per this function's contract; the main function reads inputs and cache and
-            // writes only the outputs.
-            unsafe { main(it, ot as *const *mut f64) }
+            for chunk in main {
+                // SAFETY: per this function's contract; the main function reads inputs and cache
+                // and writes only the outputs and scratch.
+                unsafe { chunk(it, ot as *const *mut f64, scratch) }
+            }
         })
     });
 }
@@ -363,6 +409,7 @@ pub struct Evaluator {
     inputs: Vec<Box<[f64]>>,
     outputs: Vec<Box<[f64]>>,
     cache: Box<[f64]>,
+    scratch: Box<[f64]>,
     stale: bool,
 }
 
@@ -407,13 +454,22 @@ impl Evaluator {
     /// function. No checks: the buffers were sized at construction.
     pub fn run(&mut self) {
         let k = &self.kernel.inner;
-        let prelude = if self.stale { k.prelude } else { None };
+        let prelude: &[RawKernelFn] = if self.stale { &k.prelude } else { &[] };
         self.stale = false;
         let ins = self.inputs.iter().map(|a| a.as_ptr());
         let outs = self.outputs.iter_mut().map(|a| a.as_mut_ptr());
         // SAFETY: the buffers were allocated with the declared lengths and are never resized; the
         // cache is only valid after the prelude ran, which `stale` (initially true) guarantees.
-        unsafe { run(prelude, k.main, ins, &mut self.cache, outs) };
+        unsafe {
+            run(
+                prelude,
+                &k.main,
+                ins,
+                &mut self.cache,
+                &mut self.scratch,
+                outs,
+            )
+        };
     }
 }
 
@@ -425,6 +481,7 @@ pub struct EvaluatorX2 {
     inputs: Vec<Box<[[f64; 2]]>>,
     outputs: Vec<Box<[[f64; 2]]>>,
     cache: Box<[[f64; 2]]>,
+    scratch: Box<[[f64; 2]]>,
     stale: bool,
 }
 
@@ -469,13 +526,22 @@ impl EvaluatorX2 {
     /// Evaluates both lanes (the prelude first if a parameter array changed).
     pub fn run(&mut self) {
         let k = &self.kernel.inner;
-        let main = k.main_x2.expect("constructed only with an x2 variant");
-        let prelude = if self.stale { k.prelude_x2 } else { None };
+        let prelude: &[RawKernelFn] = if self.stale { &k.prelude_x2 } else { &[] };
         self.stale = false;
         let ins = self.inputs.iter().map(|a| a.as_ptr());
         let outs = self.outputs.iter_mut().map(|a| a.as_mut_ptr());
-        // SAFETY: as for `Evaluator::run`, in the two-lane layout ([f64; 2] per element).
-        unsafe { run(prelude, main, ins, &mut self.cache, outs) };
+        // SAFETY: as for `Evaluator::run`, in the two-lane layout ([f64; 2] per element); an
+        // `EvaluatorX2` exists only for kernels with a two-lane variant.
+        unsafe {
+            run(
+                prelude,
+                &k.main_x2,
+                ins,
+                &mut self.cache,
+                &mut self.scratch,
+                outs,
+            )
+        };
     }
 }
 

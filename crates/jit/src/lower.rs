@@ -7,7 +7,7 @@ use crate::error::{JitError, Result};
 use crate::hoist::hoist;
 use crate::ir::{ArrayDecl, Function, Ir, Value};
 use crate::op::{BinaryOp, MathFn, MathFn2, UnaryOp};
-use crate::passes::{dce, fold_negations, merge_sincos};
+use crate::passes::{dce, fold_negations, merge_sincos, schedule};
 use crate::rewrite::Builder;
 use crate::spec::KernelSpec;
 
@@ -42,7 +42,7 @@ impl Ir {
 
 /// Lowers a spec to IR: DAG → instructions with CSE and local rewrites, dead values removed,
 /// unabsorbed negations folded into constant factors, `sin`/`cos` pairs merged into `sincos`, then
-/// parameter hoisting.
+/// parameter hoisting, and a demand-driven schedule (see `passes::schedule`).
 ///
 /// Powers follow [`sinew_sym::pow_f64`]: `x^(1/2) → sqrt x`, `x^(-1/2) → 1/sqrt x`, integer `x^n` →
 /// the `powi` multiplication chain (bit-identical to `powi`), other constant exponents → `pow`.
@@ -95,7 +95,12 @@ pub fn lower(arena: &Arena, spec: &KernelSpec, options: &LowerOptions) -> Result
         results,
     };
     let f = merge_sincos(&dce(&fold_negations(&dce(&f))));
-    Ok(hoist(&f, options.hoist))
+    let ir = hoist(&f, options.hoist);
+    Ok(Ir {
+        name: ir.name,
+        prelude: schedule(&ir.prelude),
+        main: schedule(&ir.main),
+    })
 }
 
 fn lower_node(

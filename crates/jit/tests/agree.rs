@@ -193,8 +193,19 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         },
     )
     .unwrap();
+    // The same code cut into chunks of 3 instructions (values crossing through scratch).
+    let chunked = Kernel::from_ir(
+        ir.clone(),
+        &CompileOptions {
+            x2: true,
+            chunk: 3,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
     let n = roots.len();
     let mut ev = k.evaluator();
+    let mut ev_chunked = chunked.evaluator_x2().unwrap();
     let mut ev2 = k.evaluator_x2().unwrap();
     for (pi, v) in points.iter().enumerate() {
         let arrays = Atoms::arrays(v);
@@ -215,6 +226,13 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
             ev2.set_lane(1 - pi % 2, i, &other_arrays[i]).unwrap();
         }
         ev2.run();
+        let mut chunked_jit = vec![0.0; n];
+        chunked.eval(&ins, &mut [&mut chunked_jit]).unwrap();
+        for i in 0..3 {
+            ev_chunked.set_lane(0, i, &arrays[i]).unwrap();
+            ev_chunked.set_lane(1, i, &other_arrays[i]).unwrap();
+        }
+        ev_chunked.run();
         let mut other_jit = vec![0.0; n];
         let other_ins: Vec<&[f64]> = other_arrays.iter().map(|x| x.as_slice()).collect();
         k.eval(&other_ins, &mut [&mut other_jit]).unwrap();

@@ -256,11 +256,11 @@ fn printed_ir_reads_like_clif() {
 function demo_prelude(x: f64[1], p: f64[1] const) -> (cache: f64[0]) {
 }
 function demo(x: f64[1], p: f64[1] const, cache: f64[0]) -> (y: f64[1]) {
-    v0 = load x[0]
-    v1 = load p[0]
-    v2, v3 = call sincos v0
-    v4 = fmul v1, v2
-    v5 = fmul v1, v3
+    v0 = load p[0]
+    v1 = load x[0]
+    v2, v3 = call sincos v1
+    v4 = fmul v0, v2
+    v5 = fmul v0, v3
     v6 = fsub v4, v5
     store y[0], v6
 }

@@ -1,0 +1,182 @@
+//! Memory and threads: compiled code is freed with the last handle; one kernel serves many threads.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::{same, synthetic, synthetic_inputs};
+use sinew_jit::{Kernel, KernelSpec};
+use sinew_sym::Arena;
+
+/// Resident set size in bytes, from /proc/self/statm (Linux).
+fn rss() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: u64 = s.split_whitespace().nth(1)?.parse().ok()?;
+    Some(pages * 4096)
+}
+
+fn small_kernel(i: usize) -> (Arena, KernelSpec) {
+    let a = Arena::new();
+    let (x, y, p) = (a.symbol("x"), a.symbol("y"), a.symbol("p"));
+    let k = a.int(i as i64 % 7 + 1);
+    let e = a.add(a.mul(a.sin(a.mul(k, x)), p), a.powi(y, (i % 5) as i64 + 2));
+    let f = a.div(a.cos(x), a.add(a.mul(p, p), a.int(1)));
+    let spec = KernelSpec::new("small")
+        .input("u", [x, y])
+        .params("p", [p])
+        .output("f", [e, f]);
+    (a, spec)
+}
+
+#[test]
+fn compiling_and_dropping_ten_thousand_kernels_keeps_rss_flat() {
+    let Some(_) = rss() else {
+        eprintln!("SKIPPED: /proc/self/statm not readable");
+        return;
+    };
+    let mut total = 0.0;
+    let mut round = |range: std::ops::Range<usize>| {
+        for i in range {
+            let (a, spec) = small_kernel(i);
+            let k = Kernel::compile(&a, &spec).unwrap();
+            let mut out = [0.0; 2];
+            k.eval(&[&[0.5, 1.5], &[2.0]], &mut [&mut out]).unwrap();
+            total += out[0];
+        }
+    };
+    round(0..1000); // warm-up: allocator pools, ISA, symbol tables
+    let before = rss().unwrap();
+    round(1000..10_000);
+    let after = rss().unwrap();
+    let growth = after as i64 - before as i64;
+    eprintln!(
+        "RSS after warm-up {:.1} MiB, after 10,000 kernels {:.1} MiB (growth {:.2} MiB); checksum {total}",
+        before as f64 / 1048576.0,
+        after as f64 / 1048576.0,
+        growth as f64 / 1048576.0
+    );
+    // A leak of even one page of code per kernel would be 9,000 pages = 35 MiB.
+    assert!(growth < 4 << 20, "RSS grew by {growth} bytes");
+}
+
+#[test]
+fn clones_and_evaluators_keep_the_code_alive() {
+    let (a, spec) = small_kernel(3);
+    let k = Kernel::compile(&a, &spec).unwrap();
+    let mut ev = k.evaluator();
+    let k2 = k.clone();
+    drop(k);
+    ev.input_mut(0).copy_from_slice(&[0.5, 1.5]);
+    ev.input_mut(1).copy_from_slice(&[2.0]);
+    ev.run();
+    let mut out = [0.0; 2];
+    k2.eval(&[&[0.5, 1.5], &[2.0]], &mut [&mut out]).unwrap();
+    drop(k2);
+    assert_eq!(ev.output(0), &out);
+    ev.run();
+    assert_eq!(ev.output(0), &out);
+}
+
+#[test]
+fn one_kernel_serves_many_threads_bit_for_bit() {
+    let s = synthetic(400, 11);
+    let k = Arc::new(Kernel::compile(&s.arena, &s.spec).unwrap());
+    let points: Vec<Vec<Vec<f64>>> = (0..64).map(|i| synthetic_inputs(&s, 1000 + i)).collect();
+    let single: Vec<Vec<f64>> = points
+        .iter()
+        .map(|p| {
+            let ins: Vec<&[f64]> = p.iter().map(|x| x.as_slice()).collect();
+            let mut out = vec![0.0; k.outputs()[0].len];
+            k.eval(&ins, &mut [&mut out]).unwrap();
+            out
+        })
+        .collect();
+    let points = Arc::new(points);
+    let threads: Vec<_> = (0..4)
+        .map(|t| {
+            let (k, points) = (Arc::clone(&k), Arc::clone(&points));
+            std::thread::spawn(move || {
+                let kernel: Kernel = (*k).clone();
+                let mut ev = kernel.evaluator();
+                let mut results = Vec::new();
+                for round in 0..50 {
+                    for (i, p) in points.iter().enumerate() {
+                        if (i + t + round) % 2 == 0 {
+                            // Shared handle, checked entry point.
+                            let ins: Vec<&[f64]> = p.iter().map(|x| x.as_slice()).collect();
+                            let mut out = vec![0.0; k.outputs()[0].len];
+                            k.eval(&ins, &mut [&mut out]).unwrap();
+                            results.push((i, out));
+                        } else {
+                            // Per-thread evaluator.
+                            for (j, x) in p.iter().enumerate() {
+                                ev.input_mut(j).copy_from_slice(x);
+                            }
+                            ev.run();
+                            results.push((i, ev.output(0).to_vec()));
+                        }
+                    }
+                }
+                results
+            })
+        })
+        .collect();
+    for th in threads {
+        for (i, out) in th.join().unwrap() {
+            assert!(out.iter().zip(&single[i]).all(|(&a, &b)| same(a, b)));
+            assert!(
+                out.iter()
+                    .zip(&single[i])
+                    .all(|(&a, &b)| a.to_bits() == b.to_bits())
+            );
+        }
+    }
+}
+
+#[test]
+fn evaluator_reruns_the_prelude_only_after_parameter_writes() {
+    let (a, spec) = small_kernel(1);
+    let k = Kernel::compile(&a, &spec).unwrap();
+    assert!(k.ir().cache_len() > 0);
+    let mut ev = k.evaluator();
+    ev.set_input(0, &[0.5, 1.5]).unwrap();
+    ev.set_input(1, &[2.0]).unwrap();
+    ev.run();
+    let first = ev.output(0).to_vec();
+    ev.set_input(1, &[3.0]).unwrap();
+    ev.run();
+    let mut want = [0.0; 2];
+    k.eval(&[&[0.5, 1.5], &[3.0]], &mut [&mut want]).unwrap();
+    assert_eq!(ev.output(0), &want);
+    assert_ne!(first, want);
+    assert!(ev.set_input(1, &[1.0, 2.0]).is_err());
+}
+
+#[test]
+fn checked_calls_reject_wrong_arrays() {
+    let (a, spec) = small_kernel(1);
+    let k = Kernel::compile(&a, &spec).unwrap();
+    let mut out = [0.0; 2];
+    assert!(matches!(
+        k.eval(&[&[0.5, 1.5]], &mut [&mut out]),
+        Err(sinew_jit::JitError::ArrayCount {
+            what: "input",
+            expected: 2,
+            got: 1
+        })
+    ));
+    assert!(matches!(
+        k.eval(&[&[0.5], &[1.0]], &mut [&mut out]),
+        Err(sinew_jit::JitError::ArrayLength {
+            expected: 2,
+            got: 1,
+            ..
+        })
+    ));
+    let mut short = [0.0; 1];
+    assert!(k.eval(&[&[0.5, 1.5], &[1.0]], &mut [&mut short]).is_err());
+    assert!(matches!(
+        k.evaluator_x2(),
+        Err(sinew_jit::JitError::NoX2Variant)
+    ));
+}
