@@ -77,6 +77,14 @@ pub enum MechError {
         /// A time-varying quantity the axis depends on.
         atom: String,
     },
+    /// A joint's attachment point or interframe is not fixed in its body.
+    #[error("{what} is not fixed in body `{body}`")]
+    NotFixedInBody {
+        /// The point or frame, e.g. "point `P`".
+        what: String,
+        /// The body's name.
+        body: String,
+    },
     /// `orient_axis` needs one vector (the axis) and one scalar (the angle).
     #[error("orient_axis of `{frame}` needs one axis vector and one scalar angle")]
     AxisAngleArguments {

@@ -265,3 +265,24 @@ fn equations_must_be_formed_and_bodies_must_move() {
          positions has a velocity in `N`"
     );
 }
+
+/// A joint attachment point that moves in its body is refused, naming the point and the body.
+#[test]
+fn joint_attachment_must_be_fixed_in_the_body() {
+    use sinew_mech::{PinJoint, RigidBody};
+    let w = World::new();
+    let [s] = w.dynamicsymbols("s");
+    let parent = RigidBody::with_defaults(&w, "parent");
+    let child = RigidBody::with_defaults(&w, "child");
+    let err = PinJoint::builder("pin", &parent, &child)
+        .child_point(s * child.x())
+        .build()
+        .unwrap_err();
+    assert_eq!(
+        err,
+        MechError::NotFixedInBody {
+            what: "point `pin_child_joint`".into(),
+            body: "child".into()
+        }
+    );
+}

@@ -141,6 +141,13 @@ fn n_link_pendulum_on_cart_matches_sympy() {
 }
 
 #[test]
+fn pin_and_prismatic_joints_match_sympy() {
+    let w = World::new();
+    let m = joints(&w).unwrap();
+    check("joints", &m, &w);
+}
+
+#[test]
 fn arm_lever_without_muscles_matches_sympy() {
     let w = World::new();
     let m = arm_lever(&w, ConstraintSolver::Symbolic).unwrap();
@@ -230,6 +237,60 @@ fn numeric_constraint_solver_keeps_the_solve_numeric() {
             let sol = lu_solve(aff.len(), &eval(&amf, &b), &eval(&aff, &b));
             let d = rel_diff(&sol[..qu.len()], &f64s(&pt["xdot"]));
             assert!(d <= TOL, "{name}: augmented xdot differs by {d:e}");
+        }
+    }
+}
+
+/// `LagrangesMethod` for a particle in Cartesian coordinates with one holonomic constraint (one
+/// multiplier) and viscous damping through the force list: `mass_matrix_full`, `forcing_full` and
+/// the solution `[q̇; q̈; λ]` against SymPy. Same tolerance and reason as above.
+#[test]
+fn lagranges_method_with_a_constraint_matches_sympy() {
+    use sinew_mech::{LagrangesMethod, Particle, lagrangian};
+    let w = World::new();
+    let a = w.arena();
+    let [x, y] = w.dynamicsymbols("x y");
+    let [m, g, l, c] = w.symbols("m g l c");
+    let [n] = w.frames("N");
+    let [o] = w.points("O");
+    o.set_vel(n, w.zero());
+    let p = o.locatenew("P", x * n.x() + y * n.y());
+    p.set_vel(n, a.dt(x) * n.x() + a.dt(y) * n.y());
+    let bob = Particle::new("bob", p, m);
+    let lag = lagrangian(n, &[bob.into()], a.product([m, g, y])).unwrap();
+    let damping = -(p.vel(n).unwrap() * c);
+    let hol = a.sum([a.powi(x, 2), a.powi(y, 2), a.neg(a.powi(l, 2))]);
+    let mut lm = LagrangesMethod::builder(&w, lag, [x, y])
+        .forcelist(&[sinew_mech::Load::force(p, damping)], n)
+        .hol_coneqs([hol])
+        .build()
+        .unwrap();
+    lm.form_lagranges_equations().unwrap();
+    let (mf, ff) = (lm.mass_matrix_full().unwrap(), lm.forcing_full().unwrap());
+    assert_eq!(mf.shape(), (5, 5));
+    assert_eq!(lm.mass_matrix().unwrap().shape(), (2, 3));
+    let refs = load_json("kane_refs.json");
+    let r = &refs["lagrange"][0];
+    let params = names(&r["parameters"]);
+    for pt in r["points"].as_array().expect("points") {
+        let st = f64s(&pt["state"]);
+        let mut b = binding(&w, &[], &[], &[], &[], &params, &f64s(&pt["parameters"]));
+        for (k, name) in ["x", "y"].iter().enumerate() {
+            b.insert(a.dynamic(name), st[k]);
+            b.insert(a.dynamic_derivative(name, 1), st[2 + k]);
+        }
+        let mv = eval(&mf, &b);
+        let fv = eval(&ff, &b);
+        let sol = lu_solve(5, &mv, &fv);
+        for (what, d) in [
+            (
+                "mass_matrix_full",
+                rel_diff(&mv, &matrix_f64(&pt["mass_matrix_full"])),
+            ),
+            ("forcing_full", rel_diff(&fv, &f64s(&pt["forcing_full"]))),
+            ("solution", rel_diff(&sol, &f64s(&pt["solution"]))),
+        ] {
+            assert!(d <= TOL, "lagrange: {what} differs by {d:e}");
         }
     }
 }

@@ -3,8 +3,8 @@
 #![allow(dead_code)]
 
 use sinew_mech::{
-    ConstraintSolver, Inertia, KanesMethod, Load, Matrix, Particle, Result, RigidBody, World,
-    inertia_principal, kinetic_energy,
+    ConstraintSolver, Inertia, KanesMethod, Load, Matrix, Particle, PinJoint, PrismaticJoint,
+    Result, RigidBody, World, inertia_principal, kinetic_energy,
 };
 use sinew_sym::{Expr, FxHashMap};
 
@@ -271,6 +271,54 @@ pub fn n_link_pendulum_on_cart(w: &World, n: usize) -> Result<Model<'_>> {
         kane: m.kane,
         params: m.parameters,
         specified: m.specified,
+        holonomic: None,
+        energy: None,
+    })
+}
+
+/// A cart on a prismatic joint carrying a rod on a pin joint (make_refs.py `joints`).
+pub fn joints(w: &World) -> Result<Model<'_>> {
+    let a = w.arena();
+    let [q1, q2, u1, u2] = w.dynamicsymbols("q1 q2 u1 u2");
+    let [mc, mr, l, d, g, c] = w.symbols("mc mr l d g c");
+    let ground = RigidBody::with_defaults(w, "ground");
+    let n = ground.frame;
+    ground.masscenter.set_vel(n, w.zero());
+    let mut cart = RigidBody::with_defaults(w, "cart");
+    cart.mass = mc;
+    let mut rod = RigidBody::with_defaults(w, "rod");
+    rod.mass = mr;
+    let slider = PrismaticJoint::builder("slider", &ground, &cart)
+        .coordinates(q1)
+        .speeds(u1)
+        .joint_axis(ground.x())
+        .build()?;
+    let pin = PinJoint::builder("pin", &cart, &rod)
+        .coordinates(q2)
+        .speeds(u2)
+        .parent_point(d * cart.y())
+        .child_point(-(l * rod.y()))
+        .joint_axis(cart.z())
+        .build()?;
+    let cu = a.mul(c, u2);
+    let loads = [
+        Load::force(&cart, -(w.ex(mc) * g * n.y())),
+        Load::force(&rod, -(w.ex(mr) * g * n.y())),
+        Load::torque(&rod, -(cu * cart.z())),
+        Load::torque(&cart, cu * cart.z()),
+    ];
+    let mut kd = slider.kdes();
+    kd.extend(pin.kdes());
+    let mut kane = KanesMethod::builder(n, [q1, q2], [u1, u2])
+        .kd_eqs(kd)
+        .build()?;
+    kane.kanes_equations(&[cart.into(), rod.into()], &loads)?;
+    let mut params = vec![mc, mr, l, d, g, c];
+    params.extend(w.symbols_vec("rod_ixx rod_iyy rod_izz rod_ixy rod_iyz rod_izx"));
+    Ok(Model {
+        kane,
+        params,
+        specified: vec![],
         holonomic: None,
         energy: None,
     })

@@ -26,6 +26,10 @@ The models:
   tests/test_kane5.py (body-fixed 'zxy' orientation, general kinematic differential equations with a
   non-identity K_qdot, two dependent speeds), with explicit_kinematics True and False.
 - n_link_pendulum_on_cart_{1,3,5}: exactly pydy.models.n_link_pendulum_on_cart(n, cart_force=True).
+- joints: a cart on a PrismaticJoint carrying a rod on a PinJoint with offset attachment points and
+  the rod's default (fully symbolic, with products) inertia.
+- lagrange_cartesian_pendulum (under 'lagrange'): LagrangesMethod for a particle in Cartesian
+  coordinates with one holonomic constraint and damping; the solution is [qdot; qddot; lambda].
 - arm_lever: the SymPy "Biomechanical Model Example" arm and lever without the two muscles: three
   holonomic constraints, lever spring and damper torque, gravity on the arm segments.
 """
@@ -173,6 +177,29 @@ def n_link_pendulum_on_cart(n):
     return kane, list(m) + list(l) + [g], [F]
 
 
+def joints():
+    # A cart on a prismatic joint along the ground's x axis carrying a rod on a pin joint about the
+    # cart's z axis, attached at an offset on both bodies; the rod has the full symbolic inertia of
+    # RigidBody's defaults (products included) and a damping torque.
+    q1, q2, u1, u2 = me.dynamicsymbols('q1 q2 u1 u2')
+    mc, mr, l, d, g, c = sm.symbols('mc mr l d g c')
+    ground = me.RigidBody('ground')
+    N = ground.frame
+    ground.masscenter.set_vel(N, 0)
+    cart = me.RigidBody('cart', mass=mc)
+    rod = me.RigidBody('rod', mass=mr)
+    slider = me.PrismaticJoint('slider', ground, cart, coordinates=q1, speeds=u1,
+                               joint_axis=ground.x)
+    pin = me.PinJoint('pin', cart, rod, coordinates=q2, speeds=u2, parent_point=d * cart.y,
+                      child_point=-l * rod.y, joint_axis=cart.z)
+    loads = [me.Force(cart, -mc * g * N.y), me.Force(rod, -mr * g * N.y),
+             me.Torque(rod, -c * u2 * cart.z), me.Torque(cart, c * u2 * cart.z)]
+    kane = me.KanesMethod(N, [q1, q2], [u1, u2], kd_eqs=slider.kdes[:] + pin.kdes[:])
+    kane.kanes_equations([cart, rod], loads)
+    params = [mc, mr, l, d, g, c] + list(sm.symbols('rod_ixx rod_iyy rod_izz rod_ixy rod_iyz rod_izx'))
+    return kane, params, []
+
+
 def arm_lever():
     # The tutorial's kinematics, inertia and non-muscle loads, verbatim.
     q1, q2, q3, q4 = me.dynamicsymbols('q1, q2, q3, q4', real=True)
@@ -306,6 +333,8 @@ def kane_refs():
         nx = 2 * (n + 1)
         models.append(model_entry(f'n_link_pendulum_on_cart_{n}', kane, p, s,
                                   draw(nx, len(s), len(p))))
+    kane, p, s = joints()
+    models.append(model_entry('joints', kane, p, s, draw(4, 0, len(p))))
     kane, p, s, holonomic = arm_lever()
     # States near the tutorial's initial configuration, parameters around the tutorial's values.
     x0 = [0.08726646259971647, -0.010644176003745788, 0.16491940548323492, 1.54789984841225,
@@ -405,9 +434,47 @@ def orientation_refs():
     return cases
 
 
+def lagrange_cartesian_pendulum():
+    """A particle on a rod of length l in Cartesian coordinates: one holonomic constraint, a
+    Lagrange multiplier, and viscous damping through the forcelist (LagrangesMethod term4)."""
+    x, y = me.dynamicsymbols('x y')
+    m, g, l, c = sm.symbols('m g l c')
+    N = me.ReferenceFrame('N')
+    O = me.Point('O')
+    O.set_vel(N, 0)
+    P = O.locatenew('P', x * N.x + y * N.y)
+    P.set_vel(N, x.diff(t) * N.x + y.diff(t) * N.y)
+    bob = me.Particle('bob', P, m)
+    bob.potential_energy = m * g * y
+    L = me.Lagrangian(N, bob)
+    loads = [(P, -c * P.vel(N))]
+    lm = me.LagrangesMethod(L, [x, y], forcelist=loads, frame=N, hol_coneqs=[x**2 + y**2 - l**2])
+    lm.form_lagranges_equations()
+    q = list(lm.q)
+    qd = [v.diff(t) for v in q]
+    params = [m, g, l, c]
+    f = sm.lambdify(q + qd + params, [lm.mass_matrix_full, lm.forcing_full], modules='mpmath',
+                    cse=True)
+    points = []
+    for _ in range(5):
+        st = RNG.uniform(-1.0, 1.0, 4).tolist()
+        pv = RNG.uniform(0.5, 1.5, 4).tolist()
+        M, F = f(*[mpmath.mpf(v) for v in st + pv])
+        sol = mpmath.lu_solve(mpmath.matrix(M.tolist()), mpmath.matrix(F.tolist()))
+        points.append({
+            'state': st, 'parameters': pv,
+            'mass_matrix_full': [[fl(v) for v in row] for row in M.tolist()],
+            'forcing_full': [fl(v[0]) for v in F.tolist()],
+            'solution': [fl(sol[i]) for i in range(len(sol))],
+        })
+    return {'name': 'lagrange_cartesian_pendulum', 'q': ['x', 'y'],
+            'parameters': ['m', 'g', 'l', 'c'], 'points': points}
+
+
 def main():
     kr = {'sympy_version': sm.__version__, 'numpy_version': np.__version__,
-          'mpmath_dps': mpmath.mp.dps, 'models': kane_refs()}
+          'mpmath_dps': mpmath.mp.dps, 'models': kane_refs(),
+          'lagrange': [lagrange_cartesian_pendulum()]}
     with open(os.path.join(HERE, 'kane_refs.json'), 'w') as fh:
         json.dump(kr, fh, indent=1)
     orr = {'sympy_version': sm.__version__, 'cases': orientation_refs()}
