@@ -3,7 +3,7 @@
 use std::fmt;
 use std::ops::Index;
 
-use sinew_sym::{Arena, Expr, FxHashMap};
+use sinew_sym::{Arena, Expr, FxHashMap, Node};
 
 use crate::error::Result;
 
@@ -246,6 +246,25 @@ impl<'a> Matrix<'a> {
             self.cols,
             self.arena.subs_many(&self.data, map),
         )
+    }
+
+    /// The dynamic symbols (functions of time and their derivatives) the entries depend on, in id
+    /// order (SymPy's `find_dynamicsymbols`).
+    pub fn find_dynamicsymbols(&self) -> Vec<Expr> {
+        let a = self.arena;
+        a.atoms(&self.data)
+            .into_iter()
+            .filter(|&e| a.with_node(e, |n| matches!(n, Node::Dynamic(..))))
+            .collect()
+    }
+
+    /// The constant symbols and the time the entries depend on (SymPy's `free_symbols`).
+    pub fn free_symbols(&self) -> Vec<Expr> {
+        let a = self.arena;
+        a.atoms(&self.data)
+            .into_iter()
+            .filter(|&e| a.with_node(e, |n| matches!(n, Node::Symbol(_) | Node::Time)))
+            .collect()
     }
 
     /// Evaluates every entry (row-major) with `value` giving each atom's value.
