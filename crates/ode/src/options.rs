@@ -157,7 +157,10 @@ impl Event {
 pub struct Options {
     /// Integration method.
     pub method: Method,
-    /// Relative tolerance (default `1e-6`).
+    /// Relative tolerance (default `1e-6`). May be 0 for a component with a
+    /// positive `atol` (pure absolute control). Error norms are Hairer's RMS
+    /// of `err_i / (atol_i + rtol_i |x_i|)`; RADAU5 transforms the pair as
+    /// Hairer does (`rtol' = 0.1 rtol^(2/3)`, `atol' = rtol' atol / rtol`).
     pub rtol: Tolerance,
     /// Absolute tolerance (default `1e-9`).
     pub atol: Tolerance,

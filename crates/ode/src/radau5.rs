@@ -414,14 +414,24 @@ impl Stepper for Radau5 {
         } else {
             self.mass.refresh(sys, t, x);
         }
-        // Hairer's tolerance transformation for RADAU5.
+        // Hairer's tolerance transformation for RADAU5 (rtol' = 0.1 rtol^(2/3),
+        // atol' = rtol' atol / rtol); a component with rtol = 0 keeps its
+        // absolute tolerance untransformed.
         let mut rmin = f64::INFINITY;
         for i in 0..self.n {
-            let r = ctx.rtol[i].max(1e-15);
-            let quot = ctx.atol[i] / r;
-            self.rtol[i] = 0.1 * r.powf(2.0 / 3.0);
-            self.atol[i] = self.rtol[i] * quot;
-            rmin = rmin.min(self.rtol[i]);
+            let r = ctx.rtol[i];
+            if r > 0.0 {
+                let r = r.max(10.0 * f64::EPSILON);
+                self.rtol[i] = 0.1 * r.powf(2.0 / 3.0);
+                self.atol[i] = self.rtol[i] * (ctx.atol[i] / r);
+                rmin = rmin.min(self.rtol[i]);
+            } else {
+                self.rtol[i] = 0.0;
+                self.atol[i] = ctx.atol[i];
+            }
+        }
+        if !rmin.is_finite() {
+            rmin = 0.1 * 1e-6f64.powf(2.0 / 3.0);
         }
         self.fnewt = (10.0 * f64::EPSILON / rmin).max(0.03f64.min(rmin.sqrt()));
         self.update_scal();

@@ -308,3 +308,16 @@ fn per_component_tolerances_and_workspace_reuse() {
         }
     }
 }
+
+#[test]
+fn pure_absolute_tolerance() {
+    for m in METHODS {
+        let mut sys = FnSystem::new(1, |_t, x: &[f64], dx: &mut [f64]| dx[0] = -x[0]);
+        let o = Options::new(m).rtol(0.0).atol(1e-10);
+        let sol = solve(&mut sys, 0.0, 5.0, &[1.0], &o).unwrap();
+        let err = (sol.last_state().unwrap()[0] - (-5f64).exp()).abs();
+        println!("{m:?}: rtol 0, atol 1e-10: err {err:.1e}");
+        // Absolute error control only: 100x atol for global accumulation.
+        assert!(err < 1e-8, "{m:?}: {err}");
+    }
+}
