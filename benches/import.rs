@@ -1,6 +1,10 @@
 //! Parsing and building the arm-lever tutorial model (`tests/data/arm_lever.json`, 360 KB of
 //! `srepr` text) from a string already in memory, and the `srepr` parser alone on its largest
 //! expression.
+#![allow(
+    missing_docs,
+    reason = "criterion_group! generates an undocumented public function"
+)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

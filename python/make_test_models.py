@@ -31,8 +31,14 @@ Reference values
 Points: float64 values from ``lambdify`` (NumPy, ``cse=True``) and a
 ``reference`` from the exact expression trees with the float64 arguments
 substituted as exact rationals, evaluated by ``evalf(50)`` and rounded to
-float64; ``xdot`` by mpmath LU at 50 digits.  ``points_crosscheck`` records
-the 50- vs 70-digit agreement and the float64 vs reference differences.
+float64; ``xdot`` by mpmath LU at 50 digits.  Each point also has
+``condition`` (not part of the checks format): for every entry of
+``mass_matrix``, ``forcing`` and ``outputs`` its condition number kappa with
+respect to relative perturbations of all the arguments; float64 evaluation
+cannot be trusted beyond about kappa * 2**-53 (``stiff_arm``'s fiber-length
+rate, an inverse force-velocity curve fed by the steep tendon curve, reaches
+kappa ~ 1e5).  ``points_crosscheck`` records the 50- vs 70-digit agreement
+and the float64 vs reference differences, also relative to kappa * 2**-53.
 
 Trajectories: ``solve_ivp`` DOP853, rtol = atol = 1e-12, of
 ``numpy.linalg.solve(M, F)``, each constant-input segment integrated
@@ -246,12 +252,15 @@ class Numeric:
         with np.errstate(all='ignore'):
             return np.asarray(self._O(tt, x, r, self.pv), dtype=float).ravel()
 
-    def exact(self, tt, x, r, digits):
+    def exact(self, tt, x, r, digits, p=None, exact_args=False):
         """Values at ``digits`` significant digits (mpmath numbers), from the
-        exact trees with the float64 arguments as exact rationals."""
-        subs = {self.t: sm.Rational(tt)}
-        for syms, vals in ((self.x, x), (self.r, r), (self.p, self.pv)):
-            subs.update({s: sm.Rational(float(v)) for s, v in zip(syms, vals)})
+        exact trees with the float64 arguments as exact rationals (or, with
+        ``exact_args``, the arguments as given: mpmath numbers)."""
+        p = self.pv if p is None else p
+        num = (lambda v: sm.Float(v, digits + 10)) if exact_args else (lambda v: sm.Rational(float(v)))
+        subs = {self.t: num(tt)}
+        for syms, vals in ((self.x, x), (self.r, r), (self.p, p)):
+            subs.update({s: num(v) for s, v in zip(syms, vals)})
 
         def ev(e):
             val = substitute(sm.sympify(e), subs).evalf(digits)
@@ -287,6 +296,40 @@ def substitute(e, subs):
     return e.func(*[substitute(a, subs) for a in e.args])
 
 
+def condition(num, tt, x, r, digits=REF_DIGITS):
+    """Condition number of every entry of M, F and the outputs with respect to
+    relative perturbations of all arguments (t, x, r, p):
+    kappa = sum_v |v * d(entry)/dv| / |entry|, by central differences with
+    step 1e-20 * v at ``digits`` digits.  A float64 evaluation of an entry
+    cannot be expected to be more accurate than about kappa * 2**-53."""
+    args = [tt] + list(x) + list(r) + list(num.pv)
+    n, nx, nr = len(x), len(x), len(r)
+
+    def values(a):
+        M, F, _, O = num.exact(a[0], a[1:1 + nx], a[1 + nx:1 + nx + nr], digits,
+                               p=a[1 + nx + nr:], exact_args=True)
+        return [M[i, j] for i in range(n) for j in range(n)] + list(F) + list(O)
+
+    with mpmath.workdps(digits):
+        exact_args = [mpmath.mpf(v) for v in args]
+        base = values(exact_args)
+        acc = [mpmath.mpf(0)] * len(base)
+        for k, v in enumerate(exact_args):
+            if v == 0:
+                continue
+            h = v * mpmath.mpf('1e-20')
+            up, down = list(exact_args), list(exact_args)
+            up[k], down[k] = v + h, v - h
+            fu, fd = values(up), values(down)
+            acc = [a + abs(v * (u - d) / (2 * h)) for a, u, d in zip(acc, fu, fd)]
+        kappa = [float(a / abs(b)) if b != 0 else (0.0 if a == 0 else float('inf'))
+                 for a, b in zip(acc, base)]
+    M = [kappa[i * n:(i + 1) * n] for i in range(n)]
+    F = kappa[n * n:n * n + n]
+    O = dict(zip(num.names, kappa[n * n + n:]))
+    return dict(mass_matrix=M, forcing=F, outputs=O)
+
+
 def to_f64(M, F, xdot, O, names):
     n = len(F)
     return dict(mass_matrix=[[float(M[i, j]) for j in range(n)] for i in range(n)],
@@ -314,7 +357,7 @@ def mp_rel(a, b):
 def make_points(num, spec, scenarios, count=20, seed=0):
     rng = np.random.default_rng(seed)
     points, worst = [], {k: 0.0 for k in ('mass_matrix', 'forcing', 'xdot', 'outputs')}
-    self_check = 0.0
+    self_check = err_over_kappa = 0.0
     for i in range(count):
         if 'near' in spec:
             name, dx = spec['near']
@@ -340,7 +383,15 @@ def make_points(num, spec, scenarios, count=20, seed=0):
             else:
                 a, b = f64[k], ref[k]
             worst[k] = max(worst[k], rel(a, b))
-        points.append(dict(t=tt, x=x, r=r, **f64, reference=ref))
+        kappa = condition(num, tt, x, r)
+        for k in ('mass_matrix', 'forcing', 'outputs'):
+            a, b, c = f64[k], ref[k], kappa[k]
+            if k == 'outputs':
+                a, b, c = ([d[nm] for nm in num.names] for d in (a, b, c))
+            for ai, bi, ci in zip(np.ravel(a), np.ravel(b), np.ravel(c)):
+                if bi != 0 and ci > 0:
+                    err_over_kappa = max(err_over_kappa, abs(ai - bi) / abs(bi) / (ci * 2.0 ** -53))
+        points.append(dict(t=tt, x=x, r=r, **f64, reference=ref, condition=kappa))
     crosscheck = {
         'reference': f'evalf({REF_DIGITS}) of the exact trees, float64 arguments as exact '
                      f'rationals; xdot by mpmath LU at {REF_DIGITS} digits',
@@ -348,6 +399,10 @@ def make_points(num, spec, scenarios, count=20, seed=0):
         'reference_self_check': f'{REF_DIGITS} vs {CHECK_DIGITS} digits at the first 3 points, '
                                 'all nonzero entries',
         'float64_vs_reference_max_rel_diff_elementwise': worst,
+        'condition': 'each point\'s "condition" holds, for every entry of mass_matrix, forcing '
+                     'and outputs, kappa = sum over all arguments v (t, x, r, p) of '
+                     '|v * d(entry)/dv| / |entry| (central differences at 50 digits)',
+        'float64_vs_reference_max_rel_diff_over_kappa_eps': err_over_kappa,
     }
     if 'near' in spec:
         xs = (f'x = X[integers(len(X))] + uniform(-d, d) with X the states of scenario '
