@@ -15,7 +15,9 @@ use std::time::Instant;
 
 use sinew::import::{InputSchedule, Scenario};
 use sinew::plot::{Panel, plot_panels};
-use sinew::{CompiledModel, InitOptions, SimOptions, Trajectory, consistent_state, simulate};
+use sinew::{
+    BuildOptions, CompiledModel, InitOptions, SimOptions, Trajectory, consistent_state, simulate,
+};
 
 fn main() -> Result<(), Box<dyn Error>> {
     let out_dir = Path::new("out");
@@ -45,8 +47,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     let deg: Vec<f64> = x0[..4].iter().map(|q| q.to_degrees()).collect();
     println!("initial configuration [deg]: {deg:.8?}");
 
-    // 3. Compile, then evaluate (M_d, g_d, da/dt) at the initial state.
-    let compiled = CompiledModel::new(&model)?;
+    // 3. Compile (the default explicit method needs no Jacobian kernel), then evaluate
+    //    (M_d, g_d, da/dt) at the initial state.
+    let compiled = CompiledModel::build(&model, BuildOptions { jacobian: false })?;
     let mut mf = compiled.mass_forcing.evaluator();
     mf.input_mut(1).copy_from_slice(&x0);
     mf.input_mut(3).copy_from_slice(&compiled.parameter_values);

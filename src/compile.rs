@@ -33,8 +33,9 @@ pub struct CompiledModel {
     /// `t, x, r, p → outputs`.
     pub outputs: Kernel,
     /// `t, x, r, p, v → ∂(F − M v)/∂x` (n·n, row-major): with `v = ẋ`, `M⁻¹` times it is the
-    /// Jacobian of the explicit right-hand side.
-    pub jacobian: Kernel,
+    /// Jacobian of the explicit right-hand side. `None` when compiled without it (explicit methods
+    /// need none; implicit ones then difference the right-hand side).
+    pub jacobian: Option<Kernel>,
     /// `t, x, r, p → holonomic residuals, velocity-constraint residuals`.
     pub constraints: Kernel,
     /// Number of holonomic constraints (the first outputs of `constraints`).
@@ -57,9 +58,48 @@ fn spec(name: &str, model: &OdeModel) -> KernelSpec {
         .params("p", model.parameters.iter().copied())
 }
 
+/// What to compile besides `(M, F)`, the outputs and the constraints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BuildOptions {
+    /// The exact Jacobian kernel, for the implicit methods (RADAU5, Rodas5P, BDF). It is the
+    /// largest kernel (n² derivative entries), so explicit-only use can skip it.
+    pub jacobian: bool,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions { jacobian: true }
+    }
+}
+
+/// The spec of `∂(F − M v)/∂x` with `v` an independent direction (row-major n × n).
+fn jacobian_spec(model: &OdeModel) -> Result<KernelSpec, Error> {
+    let a = &model.arena;
+    let n = model.n_states();
+    let v: Vec<Expr> = (0..n).map(|i| a.symbol(&format!("__sinew_v{i}"))).collect();
+    let residual: Vec<Expr> = (0..n)
+        .map(|i| {
+            let mv = a.sum((0..n).map(|j| a.mul(model.mass_matrix[i][j], v[j])));
+            a.sub(model.forcing[i], mv)
+        })
+        .collect();
+    let cols: Vec<Vec<Expr>> = model
+        .states
+        .iter()
+        .map(|&s| a.diff_many(&residual, s))
+        .collect::<Result<_, _>>()?;
+    let jac = (0..n).flat_map(|i| cols.iter().map(move |col| col[i]));
+    Ok(spec("jacobian", model).input("v", v).output("j", jac))
+}
+
 impl CompiledModel {
-    /// Compiles every kernel of `model`.
+    /// Compiles every kernel of `model`, the Jacobian included.
     pub fn new(model: &OdeModel) -> Result<CompiledModel, Error> {
+        Self::build(model, BuildOptions::default())
+    }
+
+    /// Compiles the kernels that `options` asks for.
+    pub fn build(model: &OdeModel, options: BuildOptions) -> Result<CompiledModel, Error> {
         let a = &model.arena;
         let n = model.n_states();
         let start = Instant::now();
@@ -84,39 +124,24 @@ impl CompiledModel {
                 .chain(&model.velocity_constraints)
                 .copied(),
         );
-        // Residual R(x, v) = F − M v; its x-derivative, with v an independent direction.
-        let v: Vec<Expr> = (0..n).map(|i| a.symbol(&format!("__sinew_v{i}"))).collect();
-        let residual: Vec<Expr> = (0..n)
-            .map(|i| {
-                let mv = a.sum((0..n).map(|j| a.mul(model.mass_matrix[i][j], v[j])));
-                a.sub(model.forcing[i], mv)
-            })
-            .collect();
-        let mut jac = Vec::with_capacity(n * n);
-        let cols: Vec<Vec<Expr>> = model
-            .states
-            .iter()
-            .map(|&s| a.diff_many(&residual, s))
-            .collect::<Result<_, _>>()?;
-        for i in 0..n {
-            for col in &cols {
-                jac.push(col[i]);
-            }
-        }
-        let js = spec("jacobian", model).input("v", v).output("j", jac);
+        let jacobian_ir = if options.jacobian {
+            Some(Ir::lower(a, &jacobian_spec(model)?)?)
+        } else {
+            None
+        };
         let irs = [
             Ir::lower(a, &mf)?,
             Ir::lower(a, &outs)?,
-            Ir::lower(a, &js)?,
             Ir::lower(a, &cons)?,
         ];
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         let opts = CompileOptions::default();
-        let [mass_forcing, outputs, jacobian, constraints] =
-            irs.map(|ir| Kernel::from_ir(ir, &opts));
-        let (mass_forcing, outputs, jacobian, constraints) =
-            (mass_forcing?, outputs?, jacobian?, constraints?);
+        let [mass_forcing, outputs, constraints] = irs.map(|ir| Kernel::from_ir(ir, &opts));
+        let (mass_forcing, outputs, constraints) = (mass_forcing?, outputs?, constraints?);
+        let jacobian = jacobian_ir
+            .map(|ir| Kernel::from_ir(ir, &opts))
+            .transpose()?;
         let compile_s = start.elapsed().as_secs_f64();
         Ok(CompiledModel {
             state_names: model.state_names.clone(),
@@ -140,12 +165,13 @@ impl CompiledModel {
     /// The C source of every kernel (prelude and main function each), for `sinew emit-c`.
     pub fn emit_c(&self) -> String {
         [
-            &self.mass_forcing,
-            &self.outputs,
-            &self.jacobian,
-            &self.constraints,
+            Some(&self.mass_forcing),
+            Some(&self.outputs),
+            self.jacobian.as_ref(),
+            Some(&self.constraints),
         ]
-        .iter()
+        .into_iter()
+        .flatten()
         .map(|k| sinew_jit::emit_c(k.ir()))
         .collect::<Vec<_>>()
         .join("\n")

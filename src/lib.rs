@@ -26,7 +26,7 @@ pub mod simulate;
 pub mod trajectory;
 pub mod tutorial;
 
-pub use compile::CompiledModel;
+pub use compile::{BuildOptions, CompiledModel};
 pub use error::Error;
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};

@@ -50,7 +50,7 @@ pub struct ModelSystem<'a> {
     model: &'a CompiledModel,
     schedule: InputSchedule,
     mf: Evaluator,
-    jac: Evaluator,
+    jac: Option<Evaluator>,
     solver: MassSolver,
     xdot: Vec<f64>,
     col: Vec<f64>,
@@ -64,11 +64,15 @@ impl<'a> ModelSystem<'a> {
     pub fn new(model: &'a CompiledModel, p: &[f64], schedule: InputSchedule) -> ModelSystem<'a> {
         let mut mf = model.mass_forcing.evaluator();
         mf.input_mut(3).copy_from_slice(p);
-        let mut jac = model.jacobian.evaluator();
-        jac.input_mut(3).copy_from_slice(p);
+        let mut jac = model.jacobian.as_ref().map(|k| k.evaluator());
+        if let Some(j) = &mut jac {
+            j.input_mut(3).copy_from_slice(p);
+        }
         let r0 = schedule.value_at(f64::NEG_INFINITY).to_vec();
         mf.input_mut(2).copy_from_slice(&r0);
-        jac.input_mut(2).copy_from_slice(&r0);
+        if let Some(j) = &mut jac {
+            j.input_mut(2).copy_from_slice(&r0);
+        }
         ModelSystem {
             model,
             schedule,
@@ -86,7 +90,9 @@ impl<'a> ModelSystem<'a> {
     fn set_inputs(&mut self, t: f64) {
         let r = self.schedule.value_at(t);
         self.mf.input_mut(2).copy_from_slice(r);
-        self.jac.input_mut(2).copy_from_slice(r);
+        if let Some(j) = &mut self.jac {
+            j.input_mut(2).copy_from_slice(r);
+        }
     }
 
     /// `ẋ` at `(t, x)` into `dx`; on a singular `M`, `dx` is NaN and the failure is recorded.
@@ -117,15 +123,18 @@ impl System for ModelSystem<'_> {
 
     fn jacobian(&mut self, t: f64, x: &[f64], jac: &mut [f64]) -> bool {
         let n = self.model.n_states();
+        if self.jac.is_none() {
+            return false;
+        }
         let mut xdot = std::mem::take(&mut self.xdot);
         let ok = self.eval_rhs(t, x, &mut xdot);
-        if ok {
-            self.jac.input_mut(0)[0] = t;
-            self.jac.input_mut(1).copy_from_slice(x);
-            self.jac.input_mut(4).copy_from_slice(&xdot);
-            self.jac.run();
+        if let (true, Some(je)) = (ok, &mut self.jac) {
+            je.input_mut(0)[0] = t;
+            je.input_mut(1).copy_from_slice(x);
+            je.input_mut(4).copy_from_slice(&xdot);
+            je.run();
             // Column j of J solves M J[:, j] = R[:, j]; M is still in the (M, F) evaluator.
-            let r = self.jac.output(0);
+            let r = je.output(0);
             let m = self.mf.output(0);
             let (col, sol) = (&mut self.col, &mut self.sol);
             for j in 0..n {

@@ -213,9 +213,15 @@ fn cmd_simulate(
             "tolerances must be positive (rtol {rtol}, atol {atol})"
         )));
     }
-    let compiled = CompiledModel::new(&model)?;
+    let method = method(m);
+    let compiled = CompiledModel::build(
+        &model,
+        BuildOptions {
+            jacobian: method.is_implicit(),
+        },
+    )?;
     let opts = SimOptions {
-        method: method(m),
+        method,
         rtol,
         atol,
         ..SimOptions::default()
