@@ -39,6 +39,7 @@ mod body;
 mod dyadic;
 mod error;
 mod frame;
+mod generalized;
 mod joint;
 mod kane;
 mod lagrange;
