@@ -33,7 +33,7 @@ enum E {
     PowI(Box<E>, i64),
     PowQ(Box<E>, i64, i64),
     PowF(Box<E>, f64),
-    PowE(Box<E>, Box<E>),
+    PowX(Box<E>, Box<E>),
     Func(usize, Box<E>),
     Func2(usize, Box<E>, Box<E>),
     SinCos(Box<E>),
@@ -63,7 +63,7 @@ fn recipe() -> impl Strategy<Value = E> {
                 .prop_map(|(x, (n, d))| E::PowQ(x, n, d)),
             1 => (b(), prop_oneof![Just(0.3), Just(2.5), Just(-1.5), Just(7.0), Just(-6.0)])
                 .prop_map(|(x, f)| E::PowF(x, f)),
-            1 => (b(), b()).prop_map(|(x, y)| E::PowE(x, y)),
+            1 => (b(), b()).prop_map(|(x, y)| E::PowX(x, y)),
             4 => ((0..Func::ALL.len()), b()).prop_map(|(f, x)| E::Func(f, x)),
             2 => ((0..3usize), b(), b()).prop_map(|(f, x, y)| E::Func2(f, x, y)),
             1 => b().prop_map(E::SinCos),
@@ -121,7 +121,7 @@ fn build(a: &Arena, at: &Atoms, e: &E) -> Expr {
         E::PowI(x, n) => a.powi(bx(x), *n),
         E::PowQ(x, n, d) => a.pow(bx(x), a.rational(*n, *d).unwrap()),
         E::PowF(x, f) => a.pow(bx(x), a.float(*f)),
-        E::PowE(x, y) => a.pow(bx(x), bx(y)),
+        E::PowX(x, y) => a.pow(bx(x), bx(y)),
         E::Func(f, x) => a.func(Func::ALL[*f], bx(x)),
         E::Func2(f, x, y) => {
             let f = [Func2::Atan2, Func2::Min, Func2::Max][*f];
@@ -129,21 +129,12 @@ fn build(a: &Arena, at: &Atoms, e: &E) -> Expr {
         }
         E::SinCos(x) => {
             let x = bx(x);
-            a.add(a.mul(a.sin(x), a.atom_free_two()), a.cos(x))
+            a.add(a.mul(a.sin(x), a.int(2)), a.cos(x))
         }
         E::Select(c, l, r, t, o) => {
             let c = [Cmp::Lt, Cmp::Le, Cmp::Gt, Cmp::Ge][*c];
             a.select(c, bx(l), bx(r), bx(t), bx(o))
         }
-    }
-}
-
-trait Two {
-    fn atom_free_two(&self) -> Expr;
-}
-impl Two for Arena {
-    fn atom_free_two(&self) -> Expr {
-        self.int(2)
     }
 }
 
@@ -362,8 +353,8 @@ fn edge_values_propagate_like_the_reference() {
             points.push([0.0, s, t, 0.0, 1.0, 1.0]);
         }
     }
-    let recipes_free = check_roots(&a, &at, &roots, &points);
-    assert!(recipes_free > 0);
+    let checked = check_roots(&a, &at, &roots, &points);
+    assert!(checked > 0);
 }
 
 fn check_roots(a: &Arena, at: &Atoms, roots: &[Expr], points: &[[f64; N_ATOMS]]) -> usize {

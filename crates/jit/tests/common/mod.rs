@@ -39,6 +39,11 @@ pub struct Synthetic {
 }
 
 pub fn synthetic(nodes: usize, seed: u64) -> Synthetic {
+    synthetic_named(nodes, seed, "synthetic")
+}
+
+/// [`synthetic`] with the kernel called `name`.
+pub fn synthetic_named(nodes: usize, seed: u64, name: &str) -> Synthetic {
     let a = Arena::new();
     let mut rng = Rng(seed);
     let n = (nodes / 60).clamp(4, 64);
@@ -93,7 +98,7 @@ pub fn synthetic(nodes: usize, seed: u64) -> Synthetic {
         sums[i % outs].push(e);
     }
     let f: Vec<Expr> = sums.into_iter().map(|s| a.sum(s)).collect();
-    let spec = KernelSpec::new("synthetic")
+    let spec = KernelSpec::new(name)
         .input("t", [t])
         .input("x", q.iter().chain(u.iter()).copied())
         .input("r", r)

@@ -1,0 +1,35 @@
+//! Compile time (lowering + Cranelift) of synthetic model-like kernels of about 10^3, 10^4 and
+//! 10^5 IR operations: `cargo bench -p sinew-jit --bench compile`.
+#![allow(missing_docs)] // `criterion_group!` generates an undocumented `pub fn`
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use sinew_jit::{CompileOptions, Ir, Kernel};
+
+fn compile(c: &mut Criterion) {
+    let mut g = c.benchmark_group("compile");
+    g.sample_size(10);
+    for (label, nodes) in [("1k", 200), ("10k", 2000), ("100k", 20_000)] {
+        let s = common::synthetic(nodes, 1);
+        let ops = Ir::lower(&s.arena, &s.spec)
+            .unwrap()
+            .op_counts()
+            .operations();
+        eprintln!("compile/{label}: {ops} IR operations");
+        g.bench_with_input(BenchmarkId::new("lower", label), &s, |b, s| {
+            b.iter(|| Ir::lower(&s.arena, &s.spec).unwrap())
+        });
+        g.bench_with_input(BenchmarkId::new("lower+jit", label), &s, |b, s| {
+            b.iter(|| {
+                let ir = Ir::lower(&s.arena, &s.spec).unwrap();
+                Kernel::from_ir(ir, &CompileOptions::default()).unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, compile);
+criterion_main!(benches);

@@ -1,0 +1,173 @@
+//! Evaluation time of synthetic model-like kernels (about 10^3, 10^4, 10^5 IR operations): the JIT
+//! through an [`Evaluator`] (parameters fixed, so the prelude is skipped), the two-lane variant
+//! (two argument sets per call), and, with `--features c-baseline`, the same IR emitted as C and
+//! compiled by gcc -O2 (sizes 1k and 10k; gcc needs minutes for 100k).
+//! `cargo bench -p sinew-jit --bench eval [--features c-baseline]`.
+#![allow(missing_docs)] // `criterion_group!` generates an undocumented `pub fn`
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use sinew_jit::{CompileOptions, Ir, Kernel};
+
+fn fill(ev: &mut sinew_jit::Evaluator, inputs: &[Vec<f64>]) {
+    for (i, x) in inputs.iter().enumerate() {
+        ev.input_mut(i).copy_from_slice(x);
+    }
+}
+
+fn eval(c: &mut Criterion) {
+    let mut g = c.benchmark_group("eval");
+    for (label, name, nodes) in [
+        ("1k", "synthetic_1k", 200),
+        ("10k", "synthetic_10k", 2000),
+        ("100k", "synthetic_100k", 20_000),
+    ] {
+        let s = common::synthetic_named(nodes, 1, name);
+        let ir = Ir::lower(&s.arena, &s.spec).unwrap();
+        eprintln!("eval/{label}: {}", ir.op_counts());
+        let k = Kernel::from_ir(
+            ir,
+            &CompileOptions {
+                x2: true,
+                ..CompileOptions::default()
+            },
+        )
+        .unwrap();
+        let inputs = common::synthetic_inputs(&s, 2);
+        let mut ev = k.evaluator();
+        fill(&mut ev, &inputs);
+        ev.run();
+        g.bench_function(BenchmarkId::new("jit", label), |b| {
+            b.iter(|| {
+                ev.input_mut(1)[0] += 1e-12;
+                ev.run();
+                ev.output(0)[0]
+            })
+        });
+        let mut ev2 = k.evaluator_x2().unwrap();
+        for (i, x) in inputs.iter().enumerate() {
+            ev2.set_lane(0, i, x).unwrap();
+            ev2.set_lane(1, i, x).unwrap();
+        }
+        ev2.run();
+        g.bench_function(BenchmarkId::new("jit_x2_two_sets", label), |b| {
+            b.iter(|| {
+                ev2.input_mut(1)[0][1] += 1e-12;
+                ev2.run();
+                ev2.output(0)[0][0]
+            })
+        });
+        #[cfg(feature = "c-baseline")]
+        if let Some(f) = c_baseline::get(name) {
+            let mut out = vec![0.0; k.outputs()[0].len];
+            let mut cache = vec![0.0; k.ir().cache_len()];
+            let mut ins = inputs.clone();
+            c_baseline::prelude(f, &ins, &mut cache);
+            c_baseline::main(f, &ins, &cache, &mut out);
+            fill(&mut ev, &ins);
+            ev.run();
+            let fresh = out
+                .iter()
+                .zip(ev.output(0))
+                .all(|(a, b)| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+            if !fresh {
+                eprintln!(
+                    "WARNING: benches/c/{name}.c is stale (differs from the JIT); \
+                     regenerate with `cargo run -p sinew-jit --example emit`"
+                );
+            }
+            g.bench_function(BenchmarkId::new("gcc_O2", label), |b| {
+                b.iter(|| {
+                    ins[1][0] += 1e-12;
+                    c_baseline::main(f, &ins, &cache, &mut out);
+                    out[0]
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+/// The gcc-compiled baseline (`build.rs` links it with `--features c-baseline`).
+#[cfg(feature = "c-baseline")]
+mod c_baseline {
+    type Prelude = unsafe extern "C" fn(*const f64, *const f64, *const f64, *const f64, *mut f64);
+    type Main =
+        unsafe extern "C" fn(*const f64, *const f64, *const f64, *const f64, *const f64, *mut f64);
+
+    unsafe extern "C" {
+        fn synthetic_1k_prelude(
+            t: *const f64,
+            x: *const f64,
+            r: *const f64,
+            p: *const f64,
+            c: *mut f64,
+        );
+        fn synthetic_1k(
+            t: *const f64,
+            x: *const f64,
+            r: *const f64,
+            p: *const f64,
+            c: *const f64,
+            f: *mut f64,
+        );
+        fn synthetic_10k_prelude(
+            t: *const f64,
+            x: *const f64,
+            r: *const f64,
+            p: *const f64,
+            c: *mut f64,
+        );
+        fn synthetic_10k(
+            t: *const f64,
+            x: *const f64,
+            r: *const f64,
+            p: *const f64,
+            c: *const f64,
+            f: *mut f64,
+        );
+    }
+
+    pub fn get(name: &str) -> Option<(Prelude, Main)> {
+        match name {
+            "synthetic_1k" => Some((synthetic_1k_prelude as Prelude, synthetic_1k as Main)),
+            "synthetic_10k" => Some((synthetic_10k_prelude as Prelude, synthetic_10k as Main)),
+            _ => None,
+        }
+    }
+
+    /// Runs the C prelude. The arrays are the bench's own, sized from the same spec the C was
+    /// emitted from (the staleness check above catches a mismatch in results).
+    pub fn prelude(f: (Prelude, Main), ins: &[Vec<f64>], cache: &mut [f64]) {
+        // SAFETY: the C function reads t, x, r, p and writes the cache, with the lengths of the
+        // spec it was generated from, which built these vectors.
+        unsafe {
+            (f.0)(
+                ins[0].as_ptr(),
+                ins[1].as_ptr(),
+                ins[2].as_ptr(),
+                ins[3].as_ptr(),
+                cache.as_mut_ptr(),
+            )
+        }
+    }
+
+    pub fn main(f: (Prelude, Main), ins: &[Vec<f64>], cache: &[f64], out: &mut [f64]) {
+        // SAFETY: as for `prelude`; writes only `out`.
+        unsafe {
+            (f.1)(
+                ins[0].as_ptr(),
+                ins[1].as_ptr(),
+                ins[2].as_ptr(),
+                ins[3].as_ptr(),
+                cache.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        }
+    }
+}
+
+criterion_group!(benches, eval);
+criterion_main!(benches);
