@@ -332,3 +332,30 @@ fn rigid_body_defaults_follow_sympy_names() {
         .unwrap();
     assert_eq!(w.arena().display(i[(2, 0)]).to_string(), "disk_izx");
 }
+
+/// `gravity` gives one force `m·g` at each body's mass centre.
+#[test]
+fn gravity_applies_weight_at_mass_centres() {
+    use sinew_mech::{Load, gravity};
+    let w = World::new();
+    let [m1, g] = w.symbols("m1 g");
+    let [n] = w.frames("N");
+    let [p1] = w.points("P1");
+    let bodies = [
+        Particle::new("a", p1, m1).into(),
+        RigidBody::with_defaults(&w, "b").into(),
+    ];
+    let loads = gravity(&-(g * n.y()), &bodies);
+    assert_eq!(loads.len(), 2);
+    match &loads[0] {
+        Load::Force { point, vector } => {
+            assert_eq!(*point, p1);
+            assert_eq!(*vector, -(w.ex(m1) * g * n.y()));
+        }
+        other => panic!("{other:?}"),
+    }
+    match &loads[1] {
+        Load::Force { point, .. } => assert_eq!(point.name(), "b_masscenter"),
+        other => panic!("{other:?}"),
+    }
+}

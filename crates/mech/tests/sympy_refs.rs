@@ -153,6 +153,10 @@ fn arm_lever_without_muscles_matches_sympy() {
     let m = arm_lever(&w, ConstraintSolver::Symbolic).unwrap();
     assert_eq!(m.kane.mass_matrix().unwrap().shape(), (4, 4));
     check("arm_lever", &m, &w);
+    // The same acceleration constraints given explicitly (in u̇, u, q) give the same equations.
+    let w2 = World::new();
+    let m2 = arm_lever_with(&w2, ConstraintSolver::Symbolic, true).unwrap();
+    check("arm_lever", &m2, &w2);
 }
 
 /// The 4×4 mass matrix (1 dynamical row, 3 acceleration-constraint rows) of the tutorial at the 20

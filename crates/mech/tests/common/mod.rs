@@ -326,6 +326,17 @@ pub fn joints(w: &World) -> Result<Model<'_>> {
 
 /// The tutorial's arm and lever without muscles.
 pub fn arm_lever(w: &World, solver: ConstraintSolver) -> Result<Model<'_>> {
+    arm_lever_with(w, solver, false)
+}
+
+/// The arm and lever; with `explicit_acc` the acceleration constraints are passed explicitly as
+/// the time derivative of the velocity constraints written in the speeds (what KanesMethod derives
+/// by default), exercising `acceleration_constraints`.
+pub fn arm_lever_with(
+    w: &World,
+    solver: ConstraintSolver,
+    explicit_acc: bool,
+) -> Result<Model<'_>> {
     let a = w.arena();
     let x = |e: Expr| w.ex(e);
     let [q1, q2, q3, q4] = w.dynamicsymbols("q1, q2, q3, q4");
@@ -398,7 +409,7 @@ pub fn arm_lever(w: &World, solver: ConstraintSolver) -> Result<Model<'_>> {
     let lever_resistance = Load::torque(fa, (-x(k) * q1 - x(c) * u1) * n.z());
     let loads = [lever_resistance, grav_c, grav_d];
 
-    let mut kane = KanesMethod::builder(n, [q1], [u1])
+    let mut builder = KanesMethod::builder(n, [q1], [u1])
         .kd_eqs([
             a.sub(u1, a.dt(q1)),
             a.sub(u2, a.dt(q2)),
@@ -409,8 +420,16 @@ pub fn arm_lever(w: &World, solver: ConstraintSolver) -> Result<Model<'_>> {
         .configuration_constraints(&holonomic)
         .velocity_constraints(holonomic.dt())
         .u_dependent([u2, u3, u4])
-        .constraint_solver(solver)
-        .build()?;
+        .constraint_solver(solver);
+    if explicit_acc {
+        let qu: FxHashMap<Expr, Expr> = [(q1, u1), (q2, u2), (q3, u3), (q4, u4)]
+            .into_iter()
+            .map(|(q, u)| (a.dt(q), u))
+            .collect();
+        let vel_u = holonomic.dt().subs(&qu);
+        builder = builder.acceleration_constraints(vel_u.dt());
+    }
+    let mut kane = builder.build()?;
     kane.kanes_equations(&[lever.into(), u_arm.into(), l_arm.into()], &loads)?;
     Ok(Model {
         kane,
