@@ -17,6 +17,41 @@ fn fill(ev: &mut sinew_jit::Evaluator, inputs: &[Vec<f64>]) {
     }
 }
 
+/// Call overhead on a tiny kernel (a pendulum: 2 outputs, one `sin`).
+fn tiny(c: &mut Criterion) {
+    use sinew_jit::KernelSpec;
+    let a = sinew_sym::Arena::new();
+    let (q, qd) = (a.dynamic("q"), a.dynamic_derivative("q", 1));
+    let (l, g) = (a.symbol("l"), a.symbol("g"));
+    let acc = a.mul(a.neg(a.div(g, l)), a.sin(q));
+    let spec = KernelSpec::new("pendulum")
+        .input("x", [q, qd])
+        .params("p", [l, g])
+        .output("xdot", [qd, acc]);
+    let k = Kernel::compile(&a, &spec).unwrap();
+    let mut ev = k.evaluator();
+    ev.input_mut(0).copy_from_slice(&[0.5, 0.1]);
+    ev.input_mut(1).copy_from_slice(&[2.0, 9.81]);
+    let mut grp = c.benchmark_group("eval");
+    grp.bench_function("pendulum/evaluator", |b| {
+        b.iter(|| {
+            ev.input_mut(0)[0] += 1e-12;
+            ev.run();
+            ev.output(0)[1]
+        })
+    });
+    let mut x = [0.5, 0.1];
+    let mut out = [0.0; 2];
+    grp.bench_function("pendulum/checked_eval", |b| {
+        b.iter(|| {
+            x[0] += 1e-12;
+            k.eval(&[&x, &[2.0, 9.81]], &mut [&mut out]).unwrap();
+            out[1]
+        })
+    });
+    grp.finish();
+}
+
 fn eval(c: &mut Criterion) {
     let mut g = c.benchmark_group("eval");
     for (label, name, nodes) in [
@@ -169,5 +204,5 @@ mod c_baseline {
     }
 }
 
-criterion_group!(benches, eval);
+criterion_group!(benches, tiny, eval);
 criterion_main!(benches);

@@ -235,14 +235,23 @@ impl Kernel {
         let ir = &self.inner.ir;
         check_arrays("input", ir.inputs(), inputs.iter().map(|a| a.len()))?;
         check_arrays("output", ir.outputs(), outputs.iter().map(|a| a.len()))?;
-        let mut cache = vec![0.0; ir.cache_len()];
-        let mut scratch = vec![0.0; self.inner.scratch_len];
+        let k = &self.inner;
+        let (cache_len, scratch_len) = (ir.cache_len(), k.scratch_len);
+        // Small caches and scratch live on the stack (no allocation per call).
+        let mut stack = [0.0; STACK_BUFFER];
+        let mut heap = Vec::new();
+        let buf: &mut [f64] = if cache_len + scratch_len <= STACK_BUFFER {
+            &mut stack[..cache_len + scratch_len]
+        } else {
+            heap.resize(cache_len + scratch_len, 0.0);
+            &mut heap
+        };
+        let (cache, scratch) = buf.split_at_mut(cache_len);
         let ins = inputs.iter().map(|a| a.as_ptr());
         let outs = outputs.iter_mut().map(|a| a.as_mut_ptr());
-        let k = &self.inner;
         // SAFETY: the lengths were checked against the declarations the code was generated from;
         // cache and scratch have the lengths the code was generated for.
-        unsafe { run(&k.prelude, &k.main, ins, &mut cache, &mut scratch, outs) };
+        unsafe { run(&k.prelude, &k.main, ins, cache, scratch, outs) };
         Ok(())
     }
 
@@ -321,6 +330,9 @@ impl Kernel {
         })
     }
 }
+
+/// Up to this many doubles of cache and scratch, [`Kernel::eval`] keeps them on the stack.
+const STACK_BUFFER: usize = 256;
 
 /// Up to this many arrays the pointer tables live on the stack.
 const STACK_TABLE: usize = 16;

@@ -32,6 +32,22 @@
 //! assert_eq!(ev.output(0), &xdot);
 //! ```
 //!
+//! ## Pipeline and calling convention
+//! - [`KernelSpec`]: named input arrays of atoms ([`KernelSpec::input`]; [`KernelSpec::params`]
+//!   marks an array constant across calls) and named output arrays of expressions.
+//! - [`Ir::lower`] / [`lower`]: SSA [`Function`]s in topological order. The *prelude* computes every
+//!   value that depends only on constant arrays (and is needed by the main function) into a cache
+//!   of [`Ir::cache_len`] doubles; the *main* function takes the input arrays plus the cache.
+//! - [`Kernel::from_ir`] compiles both with Cranelift (`opt_level=speed`, verifier on in debug
+//!   builds); huge functions are cut into chunks ([`CompileOptions::chunk`]) exchanging values
+//!   through a scratch buffer. Machine-level signature: [`RawKernelFn`].
+//! - Calling: [`Kernel::eval`] checks counts and lengths and runs prelude + main;
+//!   [`Evaluator`] owns buffers sized once and runs with no checks, rerunning the prelude only
+//!   after a constant array was written. [`EvaluatorX2`] / [`Kernel::eval_x2`] run the two-lane
+//!   (`f64x2`) variant ([`CompileOptions::x2`]): element `k` of every array is `[lane0, lane1]`.
+//! - [`Kernel`] is `Send + Sync` and cheap to clone; the code is freed with the last handle.
+//! - [`emit_c`] writes the same IR as C (bit-identical results with gcc `-O2 -ffp-contract=off`).
+//!
 //! ## Semantics
 //! Results equal [`sinew_sym::Arena::eval_many`] bit for bit (NaN payloads aside) with one
 //! documented exception: integral *float* exponents `x^k.0` with `|k| ≤ 4` become multiplication
