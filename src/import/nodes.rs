@@ -59,6 +59,11 @@ fn sympy_name(f: Func) -> &'static str {
     }
 }
 
+/// The unary function of the core called `name` in SymPy.
+pub(crate) fn unary(name: &str) -> Option<Func> {
+    Func::ALL.into_iter().find(|&f| sympy_name(f) == name)
+}
+
 /// Reduces the call `head(args)` that starts at byte `off`.
 pub(crate) fn call<'a>(
     scope: &Scope<'_>,
@@ -130,7 +135,7 @@ pub(crate) fn call<'a>(
         "Tuple" => return tuple(off, args),
         "Derivative" => derivative(scope, &c)?,
         _ => {
-            if let Some(f) = Func::ALL.into_iter().find(|&f| sympy_name(f) == head) {
+            if let Some(f) = unary(head) {
                 a.func(f, c.exact::<1>()?[0])
             } else if args.is_empty() {
                 return bare(scope, head, off);

@@ -37,6 +37,10 @@ pub(crate) struct Scope<'s> {
     /// precision=53)`, `Function('q1')(Symbol('t'))`), by their exact text: a model repeats a few
     /// hundred distinct leaves tens of thousands of times, so a repeat skips lexing and reducing.
     leaves: RefCell<FxHashMap<Box<str>, Expr>>,
+    /// Reductions already done in this scope, by head and argument ids (`[head, args...]`): a
+    /// repeated subtree reduces its children to the same ids, so its own reduction (the costly
+    /// canonical sum or product) is looked up instead of redone.
+    reductions: RefCell<FxHashMap<Box<[u32]>, Expr>>,
 }
 
 impl<'s> Scope<'s> {
@@ -52,7 +56,19 @@ impl<'s> Scope<'s> {
             time: arena.time(),
             declared,
             leaves: RefCell::default(),
+            reductions: RefCell::default(),
         }
+    }
+}
+
+/// A small id for the heads whose reductions are memoised: the arithmetic nodes and the unary
+/// functions, whose arguments are all expressions.
+fn memo_head(name: &str) -> Option<u32> {
+    match name {
+        "Add" => Some(1),
+        "Mul" => Some(2),
+        "Pow" => Some(3),
+        _ => nodes::unary(name).map(|f| 16 + f as u32),
     }
 }
 
@@ -314,12 +330,13 @@ impl<'a> Lexer<'a> {
         &self.text[start..self.pos]
     }
 
-    /// A Python string literal in `quote`s, with the escapes `repr` writes.
+    /// A Python string literal in `quote`s, with the escapes `repr` writes. The quotes and the backslash
+    /// are ASCII, so a byte scan finds them (UTF-8 continuation bytes are never ASCII).
     fn string(&mut self, quote: u8) -> Result<Cow<'a, str>, Fail> {
         let start = self.pos;
-        let body = start + 1;
         let bytes = self.text.as_bytes();
-        let mut i = body;
+        let mut i = start + 1;
+        let mut chunk = i; // start of the text not yet copied into `owned`
         let mut owned: Option<String> = None;
         loop {
             let Some(&b) = bytes.get(i) else {
@@ -328,12 +345,14 @@ impl<'a> Lexer<'a> {
             if b == quote {
                 self.pos = i + 1;
                 return Ok(match owned {
-                    Some(s) => Cow::Owned(s),
-                    None => Cow::Borrowed(&self.text[body..i]),
+                    Some(mut s) => {
+                        s.push_str(&self.text[chunk..i]);
+                        Cow::Owned(s)
+                    }
+                    None => Cow::Borrowed(&self.text[chunk..i]),
                 });
             }
             if b == b'\\' {
-                let s = owned.get_or_insert_with(|| self.text[body..i].to_owned());
                 let esc = match bytes.get(i + 1) {
                     Some(b'\\') => '\\',
                     Some(b'\'') => '\'',
@@ -342,16 +361,14 @@ impl<'a> Lexer<'a> {
                     Some(b't') => '\t',
                     _ => return Err(Fail::syntax(i, "unsupported escape in string literal")),
                 };
+                let s = owned.get_or_insert_with(String::new);
+                s.push_str(&self.text[chunk..i]);
                 s.push(esc);
                 i += 2;
+                chunk = i;
                 continue;
             }
-            // Copy one whole character (names may be non-ASCII).
-            let ch_len = self.text[i..].chars().next().map_or(1, char::len_utf8);
-            if let Some(s) = owned.as_mut() {
-                s.push_str(&self.text[i..i + ch_len]);
-            }
-            i += ch_len;
+            i += 1;
         }
     }
 }
@@ -601,6 +618,37 @@ impl<'a> Parser<'a, '_> {
         }
     }
 
+    /// Reduces a call of a memoised head whose arguments start at `base`.
+    fn reduce_memoised(
+        &mut self,
+        id: u32,
+        name: &str,
+        off: usize,
+        base: usize,
+    ) -> Result<Val<'a>, Fail> {
+        let args = &self.vals[base..];
+        let mut key = Vec::with_capacity(args.len() + 1);
+        key.push(id);
+        for a in args {
+            match (&a.val, a.kw) {
+                (Val::Expr(e), None) => key.push(e.index() as u32),
+                // Not plain expressions: let the reduction report the error.
+                _ => return nodes::call(self.scope, name, off, args),
+            }
+        }
+        if let Some(&e) = self.scope.reductions.borrow().get(key.as_slice()) {
+            return Ok(Val::Expr(e));
+        }
+        let val = nodes::call(self.scope, name, off, args)?;
+        if let Val::Expr(e) = val {
+            self.scope
+                .reductions
+                .borrow_mut()
+                .insert(key.into_boxed_slice(), e);
+        }
+        Ok(val)
+    }
+
     fn rparen(&mut self, off: usize) -> Result<(), Fail> {
         if self.frames.len() == 1 {
             return Err(Fail::syntax(off, "unbalanced `)`"));
@@ -610,10 +658,16 @@ impl<'a> Parser<'a, '_> {
         let args = &self.vals[frame.base..];
         let (val, leaf) = match frame.head {
             Head::Root => unreachable!("the root is never popped here"),
-            Head::Call(name) => (
-                nodes::call(self.scope, name, frame.offset, args)?,
-                is_leaf_head(name) && name != "Function",
-            ),
+            Head::Call(name) => match memo_head(name) {
+                Some(id) => (
+                    self.reduce_memoised(id, name, frame.offset, frame.base)?,
+                    false,
+                ),
+                None => (
+                    nodes::call(self.scope, name, frame.offset, args)?,
+                    is_leaf_head(name) && name != "Function",
+                ),
+            },
             Head::Tuple => (nodes::tuple(frame.offset, args)?, false),
             Head::Apply(name) => (nodes::apply(self.scope, &name, frame.offset, args)?, true),
         };
