@@ -271,7 +271,11 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    // 400 cases by default; PROPTEST_CASES overrides (e.g. 5000 for a soak run).
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(400),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn jit_interpreter_and_reference_agree_bit_for_bit(
@@ -302,6 +306,9 @@ proptest! {
             let mut y = [0.0; 2];
             kern.eval(&ins, &mut [&mut y]).unwrap();
             let r = a.eval_many(&[root, b], |e| at.all.iter().position(|&x| x == e).map(|i| v[i])).unwrap();
+            if signed_zero_min_max(&a, &[b], v, &at) {
+                continue; // the reference's sign of zero is unspecified here (see module docs)
+            }
             prop_assert!(same(y[1], r[1]));
             let base_v = r[1];
             // Where the chain over- or underflows differently from powf, both are extreme values;
