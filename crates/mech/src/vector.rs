@@ -30,6 +30,8 @@ pub(crate) type Parts = Vec<(FrameId, Comps)>;
 /// let [n, b] = w.frames("N, B");
 /// b.orient_axis(n, q, n.z())?;
 /// let v = n.x() + 2 * b.x();
+/// assert_eq!(n.x() * 2 - n.y() / 2, 2 * n.x() - n.y() / 2i64 + w.zero());
+/// assert_eq!((n.x() * 2 - n.y() / 2).to_string(), "2*N.x - 1/2*N.y");
 /// assert_eq!(v.dot(&n.x())?, w.arena().add(w.arena().int(1), w.arena().mul(w.arena().int(2), w.arena().cos(q))));
 /// assert_eq!(b.x().cross(&b.y())?.to_string(), "B.z");
 /// # Ok::<(), sinew_mech::MechError>(())
@@ -443,7 +445,7 @@ impl<'w> std::iter::Sum for Vector<'w> {
     }
 }
 
-/// A scalar that can multiply a vector: an [`Expr`], an [`Ex`], an `f64` or an `i64`.
+/// A scalar that can multiply a vector: an [`Expr`], an [`Ex`], an `f64` or an integer.
 pub trait Scalar: Copy {
     /// The scalar as an expression of `w`'s arena.
     fn to_expr(self, w: &World) -> Expr;
@@ -467,6 +469,11 @@ impl Scalar for f64 {
 impl Scalar for i64 {
     fn to_expr(self, w: &World) -> Expr {
         w.arena().int(self)
+    }
+}
+impl Scalar for i32 {
+    fn to_expr(self, w: &World) -> Expr {
+        w.arena().int(i64::from(self))
     }
 }
 
@@ -517,6 +524,8 @@ macro_rules! scalar_times_vector {
         }
     )*};
 }
+// Integers on the left only as i64, so that `2 * n.x()` infers its literal (a second integer
+// impl would make it ambiguous); on the right `n.x() * 2` works through `Scalar for i32`.
 scalar_times_vector!(Expr, f64, i64);
 
 impl<'w> ops::Mul<Vector<'w>> for Ex<'_> {
