@@ -1,0 +1,2 @@
+//! Pipeline benchmarks (placeholder).
+fn main() {}
