@@ -330,8 +330,8 @@ impl<'a> Lexer<'a> {
         &self.text[start..self.pos]
     }
 
-    /// A Python string literal in `quote`s, with the escapes `repr` writes. The quotes and the backslash
-    /// are ASCII, so a byte scan finds them (UTF-8 continuation bytes are never ASCII).
+    /// A Python string literal in `quote`s, with the escapes `repr` writes. The quotes and the
+    /// backslash are ASCII, so a byte scan finds them (UTF-8 continuation bytes never are).
     fn string(&mut self, quote: u8) -> Result<Cow<'a, str>, Fail> {
         let start = self.pos;
         let bytes = self.text.as_bytes();
