@@ -22,7 +22,8 @@
 //! Python wrote them as `NaN`/`Infinity`), partition indices out of range or repeated, and in the
 //! expressions: syntax errors, unsupported nodes, nesting deeper than [`MAX_DEPTH`], undeclared
 //! symbols or functions, and derivatives. Expression errors name the field (`mass_matrix[3][2]`,
-//! `forcing[5]`, `outputs.F_T_biceps`) and the character offset in its string.
+//! `forcing[5]`, `outputs.F_T_biceps`) and the character offset in its string. In a checks or
+//! scenario file, Python's `NaN`/`Infinity` literals are plain JSON errors (line and column).
 //!
 //! # Supported nodes
 //!
