@@ -1,0 +1,271 @@
+//! The sweep engine of `examples/sweep.rs` on a damped oscillator `q' = u, u' = −k q − c u`:
+//! analytic final states and dissipated energy, determinism across thread counts, shard + merge
+//! equal to the unsharded run, a failing run recorded while the others complete, and named errors
+//! for bad specs.
+
+#[allow(dead_code)]
+#[path = "../examples/sweep/core.rs"]
+mod core;
+
+use core::{Plan, Row, Spec, SweepError};
+use serde_json::{Value, json};
+use sinew::{BuildOptions, CompiledModel, OdeModel};
+
+const K: &str = "Symbol('k', positive=True)";
+const C: &str = "Symbol('c', positive=True)";
+const Q: &str = "Function('q')(Symbol('t'))";
+const U: &str = "Function('u')(Symbol('t'))";
+
+/// The oscillator with unit mass, `q(0) = 1`, `u(0) = 0`; output `power = c u²` (dissipation).
+fn oscillator() -> (OdeModel, CompiledModel) {
+    let doc = json!({
+        "format": "sympy-ode/1",
+        "name": "damped_oscillator",
+        "time": "Symbol('t')",
+        "states": [Q, U],
+        "parameters": [K, C],
+        "mass_matrix": [["Integer(1)", "Integer(0)"], ["Integer(0)", "Integer(1)"]],
+        "forcing": [U, format!("Add(Mul(Integer(-1), {K}, {Q}), Mul(Integer(-1), {C}, {U}))")],
+        "parameter_values": [4.0, 0.5],
+        "initial_state": [1.0, 0.0],
+        "outputs": {"power": format!("Mul({C}, Pow({U}, Integer(2)))")}
+    });
+    let model = sinew::import::parse_model(&doc.to_string()).expect("valid model");
+    let compiled =
+        CompiledModel::build(&model, BuildOptions { jacobian: false }).expect("compiles");
+    (model, compiled)
+}
+
+/// `(q, u)` at `t` for `q(0) = 1, u(0) = 0`, underdamped (`c² < 4k`).
+fn analytic(k: f64, c: f64, t: f64) -> (f64, f64) {
+    let (a, w) = (c / 2.0, (k - c * c / 4.0).sqrt());
+    let e = (-a * t).exp();
+    let q = e * ((w * t).cos() + a / w * (w * t).sin());
+    let u = -e * (k / w) * (w * t).sin();
+    (q, u)
+}
+
+fn spec(v: Value) -> Spec {
+    Spec::parse(&v.to_string()).expect("valid spec")
+}
+
+fn lhs_spec() -> Spec {
+    spec(json!({
+        "parameters": [{"name": "k", "low": 1, "high": 10}, {"name": "c", "low": 0.1, "high": 1}],
+        "design": {"kind": "latin_hypercube", "n": 24, "seed": 42},
+        "t_span": [0, 5], "n_samples": 101,
+        "metrics": ["final:q", "min:u", "max:power", "integral:power"]
+    }))
+}
+
+fn sweep(
+    model: &OdeModel,
+    compiled: &CompiledModel,
+    plan: &Plan,
+    runs: &[usize],
+    threads: usize,
+) -> Vec<Row> {
+    core::run_sweep(compiled, Some(model), plan, runs, threads, &|| {}).expect("sweep runs")
+}
+
+#[test]
+fn final_states_and_dissipation_match_the_analytic_solution() {
+    let (model, compiled) = oscillator();
+    let s = spec(json!({
+        "parameters": [
+            {"name": "k", "low": 1, "high": 10, "points": 3},
+            {"name": "c", "low": 0.1, "high": 1, "points": 2}
+        ],
+        "design": {"kind": "grid"},
+        "t_span": [0, 10], "n_samples": 4001,
+        "rtol": 1e-10, "atol": 1e-12,
+        "metrics": ["final:q", "final:u", "integral:power"]
+    }));
+    let plan = Plan::new(&s, &compiled).unwrap();
+    let all: Vec<usize> = (0..plan.points.len()).collect();
+    let rows = sweep(&model, &compiled, &plan, &all, 2);
+    assert_eq!(rows.len(), 6);
+    // First parameter slowest, ends included.
+    assert_eq!(rows[0].params, [1.0, 0.1]);
+    assert_eq!(rows[1].params, [1.0, 1.0]);
+    assert_eq!(rows[2].params, [5.5, 0.1]);
+    assert_eq!(rows[5].params, [10.0, 1.0]);
+    for r in &rows {
+        assert!(r.failure.is_none(), "run {} failed: {:?}", r.run, r.failure);
+        let (k, c) = (r.params[0], r.params[1]);
+        let (q, u) = analytic(k, c, 10.0);
+        assert!(
+            (r.metrics[0] - q).abs() < 1e-7,
+            "run {}: q {} vs {q}",
+            r.run,
+            r.metrics[0]
+        );
+        assert!(
+            (r.metrics[1] - u).abs() < 1e-7,
+            "run {}: u {} vs {u}",
+            r.run,
+            r.metrics[1]
+        );
+        // Energy balance: ∫ c u² dt = E(0) − E(10), E = (k q² + u²)/2; trapezoid at dt = 2.5e-3.
+        let dissipated = 0.5 * k - 0.5 * (k * q * q + u * u);
+        assert!(
+            (r.metrics[2] - dissipated).abs() < 1e-4 * dissipated.max(1.0),
+            "run {}: integral {} vs {dissipated}",
+            r.run,
+            r.metrics[2]
+        );
+        assert!(r.stats[0] > 0 && r.stats[1] > 0);
+    }
+}
+
+#[test]
+fn rows_do_not_depend_on_the_thread_count() {
+    let (model, compiled) = oscillator();
+    let plan = Plan::new(&lhs_spec(), &compiled).unwrap();
+    let all: Vec<usize> = (0..plan.points.len()).collect();
+    let one = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 1));
+    let two = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 2));
+    assert_eq!(one, two);
+    // Same seed, same runs; another seed, other runs.
+    assert_eq!(
+        plan.points,
+        Plan::new(&lhs_spec(), &compiled).unwrap().points
+    );
+    let mut other = lhs_spec();
+    other.design = core::Design::LatinHypercube { n: 24, seed: 43 };
+    assert_ne!(plan.points, Plan::new(&other, &compiled).unwrap().points);
+    // Latin hypercube: one sample in each of the 24 strata of every parameter.
+    for (j, (lo, hi)) in [(1.0, 10.0), (0.1, 1.0)].into_iter().enumerate() {
+        let mut strata: Vec<usize> = plan
+            .points
+            .iter()
+            .map(|p| ((p[j] - lo) / (hi - lo) * 24.0).floor() as usize)
+            .collect();
+        strata.sort_unstable();
+        assert_eq!(strata, (0..24).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_output() {
+    let (model, compiled) = oscillator();
+    let plan = Plan::new(&lhs_spec(), &compiled).unwrap();
+    let all: Vec<usize> = (0..plan.points.len()).collect();
+    let whole = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 2));
+    let shards: Vec<(String, String)> = (0..5)
+        .rev()
+        .map(|k| {
+            let runs = plan.shard(k, 5);
+            assert!(runs.iter().all(|i| i % 5 == k));
+            let rows = sweep(&model, &compiled, &plan, &runs, 1);
+            (format!("shard{k}.csv"), core::to_csv(&plan, &rows))
+        })
+        .collect();
+    assert_eq!(core::merge(&shards, None).unwrap(), whole);
+    assert_eq!(core::merge(&shards, Some(24)).unwrap(), whole);
+
+    // A shard given twice: a duplicated run, named.
+    let mut dup = shards.clone();
+    dup.push(("again.csv".into(), shards[0].1.clone()));
+    let e = core::merge(&dup, None).unwrap_err().to_string();
+    assert!(e.contains("again.csv") && e.contains("duplicated"), "{e}");
+    // A shard left out: the first missing run, named.
+    let e = core::merge(&shards[1..], None).unwrap_err().to_string();
+    assert!(e.contains("run 4 is missing"), "{e}");
+    // The last runs missing are caught only with the expected count.
+    let e = core::merge(&shards, Some(25)).unwrap_err().to_string();
+    assert!(e.contains("run 24 is missing"), "{e}");
+}
+
+#[test]
+fn a_failing_run_is_recorded_and_the_others_complete() {
+    let (model, compiled) = oscillator();
+    // k = 1e12 is so stiff that DOPRI5 needs ~1e7 steps: it hits the step limit.
+    let s = spec(json!({
+        "parameters": [{"name": "k", "low": 1, "high": 1e12, "points": 2}, {"name": "c", "low": 0.5, "high": 0.5}],
+        "design": {"kind": "grid", "points": 1},
+        "t_span": [0, 10], "n_samples": 11, "max_steps": 5000,
+        "metrics": ["final:q"]
+    }));
+    let plan = Plan::new(&s, &compiled).unwrap();
+    let rows = sweep(&model, &compiled, &plan, &[0, 1], 2);
+    assert!(rows[0].failure.is_none());
+    assert!((rows[0].metrics[0] - analytic(1.0, 0.5, 10.0).0).abs() < 1e-5);
+    let msg = rows[1].failure.as_deref().expect("the stiff run fails");
+    assert!(msg.starts_with("integration failed"), "{msg}");
+    assert!(!msg.contains('\n'));
+    assert!(rows[1].metrics.is_empty() && rows[1].stats[0] > 0);
+    let csv = core::to_csv(&plan, &rows);
+    let line = csv.lines().nth(2).unwrap();
+    let fields = core::split_csv(line);
+    assert_eq!(fields.len(), 3 + 2 + 1 + 3, "{line}");
+    assert_eq!((fields[0].as_str(), fields[1].as_str()), ("1", "failed"));
+    assert_eq!(fields[2], msg);
+    assert_eq!(fields[5], "");
+}
+
+fn plan_error(v: Value) -> String {
+    let (_, compiled) = oscillator();
+    match Plan::new(&spec(v), &compiled) {
+        Ok(_) => panic!("accepted a bad spec"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_names_are_named_before_running() {
+    let base = |params: Value, metrics: Value| {
+        json!({
+            "parameters": params, "design": {"kind": "uniform", "n": 4, "seed": 1},
+            "t_span": [0, 1], "metrics": metrics
+        })
+    };
+    let e = plan_error(base(
+        json!([{"name": "kk", "low": 1, "high": 2}]),
+        json!(["final:q"]),
+    ));
+    assert_eq!(
+        e,
+        "spec: parameters[0].name: unknown parameter `kk` (the model has: k, c)"
+    );
+    let e = plan_error(base(
+        json!([{"name": "k", "low": 1, "high": 2}]),
+        json!(["final:q", "max:zz"]),
+    ));
+    assert_eq!(
+        e,
+        "spec: metrics[1]: unknown state or output `zz` (the model has: q, u, power)"
+    );
+    let e = plan_error(base(
+        json!([{"name": "k", "low": 1, "high": 2}]),
+        json!(["mean:q"]),
+    ));
+    assert!(e.contains("unknown metric kind `mean`"), "{e}");
+    let e = plan_error(base(json!([{"name": "k", "low": 3, "high": 2}]), json!([])));
+    assert!(
+        e.contains("parameters[0] (k)") && e.contains("above high"),
+        "{e}"
+    );
+    let e = plan_error(base(
+        json!([{"name": "level:e:0", "low": 0, "high": 1}]),
+        json!([]),
+    ));
+    assert!(e.contains("unknown input `e`"), "{e}");
+    let e = plan_error(json!({
+        "parameters": [{"name": "k", "low": 1, "high": 2}], "design": {"kind": "grid"},
+        "t_span": [0, 1], "metrics": []
+    }));
+    assert!(e.contains("parameters[0] (k).points"), "{e}");
+    // Unknown fields and designs are parse errors that name them.
+    let e = Spec::parse(
+        r#"{"parameters": [], "design": {"kind": "sobol"}, "t_span": [0, 1], "metrics": []}"#,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, SweepError::Parse(_)) && e.to_string().contains("sobol"),
+        "{e}"
+    );
+    let e = Spec::parse(r#"{"parameters": [], "design": {"kind": "grid"}, "t_span": [0, 1], "metrics": [], "rtoll": 1}"#)
+        .unwrap_err();
+    assert!(e.to_string().contains("rtoll"), "{e}");
+}
