@@ -14,7 +14,8 @@ use serde_json::json;
 use sinew::import::{Scenario, load_model, load_scenario};
 use sinew::ode::Method;
 use sinew::{
-    CompiledModel, Error, InitOptions, OdeModel, SimOptions, Trajectory, consistent_state, simulate,
+    BuildOptions, CompiledModel, Error, InitOptions, OdeModel, SimOptions, Trajectory,
+    consistent_state, simulate,
 };
 
 #[derive(Parser)]
