@@ -8,6 +8,23 @@
 //! Names and semantics follow SymPy 1.14 so that a SymPy model translates line by line. Frames and
 //! points are `Copy` handles into a [`World`], which owns the arena; every method takes `&self`.
 //!
+//! | SymPy | Sinew |
+//! |---|---|
+//! | `q1, u1 = dynamicsymbols('q1 u1')`, `symbols('m g')` | `let [q1, u1] = w.dynamicsymbols("q1 u1")`, `w.symbols("m g")` |
+//! | `N, A = symbols('N A', cls=ReferenceFrame)`, `Point('O')` | `let [n, a] = w.frames("N A")`, `w.point("O")` |
+//! | `A.orient_axis(N, q1, N.z)`, `orient_body_fixed(N, (a, b, c), '123')` | `a.orient_axis(n, q1, n.z())?`, `a.orient_body_fixed(n, [x, y, z], "123")?` |
+//! | `A.set_ang_vel(N, u1*N.z)`, `A.ang_vel_in(N)`, `A.dcm(N)` | `a.set_ang_vel(n, u1 * n.z())`, `a.ang_vel_in(n)?`, `a.dcm(n)?` |
+//! | `P.set_pos(O, l*A.x)`, `P.pos_from(O)`, `O.set_vel(N, 0)` | `p.set_pos(o, l * a.x())`, `p.pos_from(o)?`, `o.set_vel(n, w.zero())` |
+//! | `P.v2pt_theory(O, N, A)`, `P.vel(N)`, `P.acc(N)` | `p.v2pt_theory(o, n, a)?`, `p.vel(n)?`, `p.acc(n)?` |
+//! | `v.dot(u)`, `v.cross(u)`, `v.magnitude()`, `v.normalize()`, `v.express(A)`, `v.to_matrix(N)`, `v.dt(N)` | same names, returning `Result` |
+//! | `inertia(A, ixx, iyy, izz)`, `Inertia(I, P)`, `RigidBody(...)`, `Particle(...)` | [`inertia`] / [`inertia_principal`], [`Inertia::new`], [`RigidBody::new`], [`Particle::new`] |
+//! | `Force(body, F)`, `Torque(A, T)` | [`Load::force`]`(&body, f)`, [`Load::torque`]`(a, t)` |
+//! | `KanesMethod(N, q_ind, u_ind, kd_eqs=..., q_dependent=..., ...)` | [`KanesMethod::builder`]`(n, q_ind, u_ind).kd_eqs(..).q_dependent(..)…build()?` |
+//! | `kane.kanes_equations(bodies, loads)`, `kane.mass_matrix_full`, `kane.forcing_full` | `kane.kanes_equations(&bodies, &loads)?`, `kane.mass_matrix_full()?`, `kane.forcing_full()?` |
+//! | `PinJoint('p', parent, child, ...)`, `LagrangesMethod(L, q, ...)` | [`PinJoint::builder`], [`LagrangesMethod::builder`] |
+//!
+//! Outputs are [`Matrix`] values of [`sinew_sym::Expr`] ids in `w.arena()`, ready for the JIT.
+//!
 //! ```
 //! use sinew_mech::{KanesMethod, Load, Particle, World};
 //! let w = World::new();
