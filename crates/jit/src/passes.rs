@@ -173,9 +173,24 @@ pub(crate) fn merge_sincos(f: &Function) -> Function {
 /// use and loads sit next to their consumers; `cos.of` stays right after its `sincos`. The
 /// arena's id order (atoms first, then every call on them) would otherwise keep inputs and early
 /// call results live across the whole function and spill them around every call (measured: a
-/// 1.5k-operation model runs 2.6x faster with this schedule).
+/// 1.5k-operation model runs 2.6x faster with this schedule). Operands containing a call are
+/// visited first and loads and constants last, so fewer values are live across each call.
 pub(crate) fn schedule(f: &Function) -> Function {
     let n = f.insts.len();
+    // Operand visiting order: subtrees containing a call first (so fewer values are live across
+    // the call), then other computed values, then loads and constants (cheap, needed last).
+    let mut rank = vec![1u8; n];
+    for (i, inst) in f.insts.iter().enumerate() {
+        rank[i] = match inst {
+            Inst::Const(_) | Inst::Load { .. } => 2,
+            Inst::Call(..) | Inst::Call2(..) | Inst::SinCos(_) | Inst::CosOf(_) => 0,
+            _ => {
+                let mut r = 1;
+                inst.for_each_arg(|a| r = r.min(rank[a.index()]));
+                r
+            }
+        };
+    }
     let mut order: Vec<usize> = Vec::with_capacity(n);
     let mut done = vec![false; n];
     let mut stack: Vec<(usize, usize)> = Vec::new();
@@ -195,6 +210,7 @@ pub(crate) fn schedule(f: &Function) -> Function {
                 a[k] = v;
                 k += 1;
             });
+            a[..k].sort_by_key(|v| rank[v.index()]);
             if *next < k {
                 let c = a[*next].index();
                 *next += 1;

@@ -252,15 +252,16 @@ fn printed_ir_reads_like_clif() {
         .params("p", [l])
         .output("y", [e]);
     let ir = Ir::lower(&a, &spec).unwrap();
+    // The schedule loads `l` after the call, so it is not live (spilled) across it.
     let expected = "\
 function demo_prelude(x: f64[1], p: f64[1] const) -> (cache: f64[0]) {
 }
 function demo(x: f64[1], p: f64[1] const, cache: f64[0]) -> (y: f64[1]) {
-    v0 = load p[0]
-    v1 = load x[0]
-    v2, v3 = call sincos v1
-    v4 = fmul v0, v2
-    v5 = fmul v0, v3
+    v0 = load x[0]
+    v1, v2 = call sincos v0
+    v3 = load p[0]
+    v4 = fmul v3, v1
+    v5 = fmul v3, v2
     v6 = fsub v4, v5
     store y[0], v6
 }
