@@ -4,6 +4,8 @@
 //! products, powers, trig), shaped like a multibody model's kinematic chain: each level reuses the
 //! previous level's values, so the unshared tree grows exponentially while the DAG grows linearly.
 
+#![allow(missing_docs)] // `criterion_group!` generates an undocumented `pub fn`
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use sinew_sym::{Arena, Expr};
 

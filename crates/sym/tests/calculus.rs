@@ -8,13 +8,16 @@ fn at(a: &Arena, e: Expr, x: Expr, v: f64) -> f64 {
     a.eval(e, &b).unwrap()
 }
 
+/// A function, a point and the textbook derivative.
+type Case = (Func, f64, fn(f64) -> f64);
+
 /// Each function's derivative, evaluated, against the textbook formula. Tolerance 4 ulp-ish relative:
 /// both sides are a handful of correctly rounded operations on the same inputs.
 #[test]
 fn unary_derivatives_match_formulas() {
     let a = Arena::new();
     let x = a.symbol("x");
-    let cases: [(Func, f64, fn(f64) -> f64); 16] = [
+    let cases: [Case; 16] = [
         (Func::Sin, 0.7, |x| x.cos()),
         (Func::Cos, 0.7, |x| -x.sin()),
         (Func::Tan, 0.7, |x| 1.0 + x.tan().powi(2)),
