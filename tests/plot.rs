@@ -11,7 +11,10 @@ fn writes_a_png_grid() {
             title: format!("panel {k}"),
             y_label: "value [-]".into(),
             lines: vec![
-                ("sin".into(), t.iter().map(|x| (x * (k + 1) as f64).sin()).collect()),
+                (
+                    "sin".into(),
+                    t.iter().map(|x| (x * (k + 1) as f64).sin()).collect(),
+                ),
                 ("flat".into(), vec![0.0; t.len()]),
             ],
         })
