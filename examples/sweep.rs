@@ -82,10 +82,7 @@ struct Args {
 const USAGE: &str = "usage: sweep SPEC.json [--model FILE.json] [--threads N] [--shard K/N] [--out results.csv]\n       sweep merge OUT.csv SHARD.csv... [--expect RUNS]";
 
 fn usage(msg: impl std::fmt::Display) -> SweepError {
-    SweepError::Invalid {
-        field: "command line".into(),
-        message: format!("{msg}\n{USAGE}"),
-    }
+    SweepError::Usage(format!("{msg}\n{USAGE}"))
 }
 
 fn parse_args(argv: &[String]) -> Result<Args, SweepError> {

@@ -2,7 +2,7 @@
 //! list (grid, uniform, Latin hypercube), validation of every name against the compiled model,
 //! parallel execution with rayon, metrics, and the CSV writer, reader and shard merger.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 
 use rayon::prelude::*;
@@ -37,6 +37,9 @@ pub enum SweepError {
         /// The names available, comma-separated.
         known: String,
     },
+    /// A bad command line.
+    #[error("command line: {0}")]
+    Usage(String),
     /// A shard CSV that cannot be merged.
     #[error("merge: {file}: {message}")]
     Merge {
@@ -631,18 +634,33 @@ pub fn run_sweep(
     threads: usize,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Row>, SweepError> {
-    // The symbolic model is single-threaded: solve the constraints up front, in run order.
+    // The symbolic model is single-threaded: solve the constraints up front, in run order, once
+    // per distinct value of the parameters the constraints depend on.
+    let constrained =
+        model.filter(|m| !m.holonomic.is_empty() || !m.velocity_constraints.is_empty());
+    let relevant: Vec<usize> = constrained.map_or_else(Vec::new, |m| {
+        let mut roots = m.holonomic.clone();
+        roots.extend(&m.velocity_constraints);
+        let atoms = m.arena.atoms(&roots);
+        (0..m.parameters.len())
+            .filter(|&k| atoms.binary_search(&m.parameters[k]).is_ok())
+            .collect()
+    });
+    let mut cache: HashMap<Vec<u64>, Result<Vec<f64>, String>> = HashMap::new();
     let mut scenarios: Vec<(Scenario, Option<String>)> = Vec::with_capacity(runs.len());
     for &i in runs {
         let mut sc = plan.scenario(compiled, i);
         let mut fail = None;
-        if let Some(m) =
-            model.filter(|m| !m.holonomic.is_empty() || !m.velocity_constraints.is_empty())
-        {
+        if let Some(m) = constrained {
             let p = sc.parameter_values.clone().unwrap_or_default();
-            match sinew::consistent_state(m, &compiled.initial_state, &p, InitOptions::default()) {
-                Ok(x0) => sc.initial_state = Some(x0),
-                Err(e) => fail = Some(format!("initial state: {e}")),
+            let key: Vec<u64> = relevant.iter().map(|&k| p[k].to_bits()).collect();
+            let x0 = cache.entry(key).or_insert_with(|| {
+                sinew::consistent_state(m, &compiled.initial_state, &p, InitOptions::default())
+                    .map_err(|e| format!("initial state: {e}"))
+            });
+            match x0 {
+                Ok(x0) => sc.initial_state = Some(x0.clone()),
+                Err(e) => fail = Some(e.clone()),
             }
         }
         scenarios.push((sc, fail));
