@@ -269,3 +269,32 @@ fn bad_names_are_named_before_running() {
         .unwrap_err();
     assert!(e.to_string().contains("rtoll"), "{e}");
 }
+
+#[test]
+fn tutorial_geometry_sweeps_solve_the_constraints_per_run() {
+    let (model, _) = sinew::tutorial::arm_lever().expect("derives");
+    let compiled = CompiledModel::build(&model, BuildOptions { jacobian: false }).expect("builds");
+    // lC = 0.01 m: the hand cannot reach the lever, so the constraint solve fails for that run.
+    let s = spec(json!({
+        "parameters": [{"name": "lC", "low": 0.01, "high": 0.35, "points": 3}],
+        "design": {"kind": "grid"},
+        "t_span": [0, 0.2], "n_samples": 21,
+        "metrics": ["final:q1", "final:q4"]
+    }));
+    let plan = Plan::new(&s, &compiled).unwrap();
+    let rows = sweep(&model, &compiled, &plan, &[0, 1, 2], 2);
+    let msg = rows[0]
+        .failure
+        .as_deref()
+        .expect("unreachable geometry fails");
+    assert!(msg.starts_with("initial state:"), "{msg}");
+    let q4: Vec<f64> = rows[1..]
+        .iter()
+        .map(|r| {
+            assert!(r.failure.is_none(), "lC = {}: {:?}", r.params[0], r.failure);
+            r.metrics[1]
+        })
+        .collect();
+    // A longer upper arm needs a different elbow angle to reach the same lever.
+    assert!((q4[0] - q4[1]).abs() > 1e-3, "{q4:?}");
+}
