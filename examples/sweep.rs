@@ -199,7 +199,7 @@ fn run(argv: &[String]) -> Result<(), SweepError> {
     let plan = Plan::new(&spec, &compiled)?;
     let runs = plan.shard(args.shard.0, args.shard.1);
     eprintln!(
-        "model {} compiled in {:.2} s; {} of {} runs (shard {}/{}) on {} threads",
+        "model {} built and compiled in {:.2} s; {} of {} runs (shard {}/{}) on {} threads",
         model.name,
         start.elapsed().as_secs_f64(),
         runs.len(),
