@@ -35,6 +35,13 @@
 //! and its message; the others go on. Rows are in run order and bit-for-bit independent of
 //! `--threads`.
 //!
+//! The model is compiled once and shared by reference across the rayon threads; each run calls
+//! `sinew::simulate` with its own solver workspace, so no state leaks from one run to the next.
+//! For a constrained model the consistent initial states are solved first, sequentially (the
+//! symbolic model is single-threaded), once per distinct value of the parameters the constraints
+//! depend on: sweeping the tutorial's `k` or excitation costs one solve, sweeping `lC` one per run
+//! (about 0.25 ms each, which bounds the parallel speed-up of geometry sweeps).
+//!
 //! CSV columns: `run,status,message,<swept names>,<metrics>,nfev,naccept,nreject`.
 //!
 //! ## On a cluster (SLURM array)
