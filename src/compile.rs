@@ -36,10 +36,6 @@ pub struct CompiledModel {
     /// Jacobian of the explicit right-hand side. `None` when compiled without it (explicit methods
     /// need none; implicit ones then difference the right-hand side).
     pub jacobian: Option<Kernel>,
-    /// `t, x, r, p → holonomic residuals, velocity-constraint residuals`.
-    pub constraints: Kernel,
-    /// Number of holonomic constraints (the first outputs of `constraints`).
-    pub n_holonomic: usize,
     /// The planned solve of `M ẋ = F`.
     pub mass_solver: MassSolver,
     /// IR operation counts of the `(M, F)` kernel.
@@ -58,7 +54,7 @@ fn spec(name: &str, model: &OdeModel) -> KernelSpec {
         .params("p", model.parameters.iter().copied())
 }
 
-/// What to compile besides `(M, F)`, the outputs and the constraints.
+/// What to compile besides `(M, F)` and the outputs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BuildOptions {
     /// The exact Jacobian kernel, for the implicit methods (RADAU5, Rodas5P, BDF). It is the
@@ -116,29 +112,17 @@ impl CompiledModel {
             .output("m", flat_m.iter().copied())
             .output("f", model.forcing.iter().copied());
         let outs = spec("outputs", model).output("y", model.outputs.iter().map(|(_, e)| *e));
-        let cons = spec("constraints", model).output(
-            "g",
-            model
-                .holonomic
-                .iter()
-                .chain(&model.velocity_constraints)
-                .copied(),
-        );
         let jacobian_ir = if options.jacobian {
             Some(Ir::lower(a, &jacobian_spec(model)?)?)
         } else {
             None
         };
-        let irs = [
-            Ir::lower(a, &mf)?,
-            Ir::lower(a, &outs)?,
-            Ir::lower(a, &cons)?,
-        ];
+        let irs = [Ir::lower(a, &mf)?, Ir::lower(a, &outs)?];
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         let opts = CompileOptions::default();
-        let [mass_forcing, outputs, constraints] = irs.map(|ir| Kernel::from_ir(ir, &opts));
-        let (mass_forcing, outputs, constraints) = (mass_forcing?, outputs?, constraints?);
+        let [mass_forcing, outputs] = irs.map(|ir| Kernel::from_ir(ir, &opts));
+        let (mass_forcing, outputs) = (mass_forcing?, outputs?);
         let jacobian = jacobian_ir
             .map(|ir| Kernel::from_ir(ir, &opts))
             .transpose()?;
@@ -154,8 +138,6 @@ impl CompiledModel {
             mass_forcing,
             outputs,
             jacobian,
-            constraints,
-            n_holonomic: model.holonomic.len(),
             mass_solver,
             lower_s,
             compile_s,
@@ -168,7 +150,6 @@ impl CompiledModel {
             Some(&self.mass_forcing),
             Some(&self.outputs),
             self.jacobian.as_ref(),
-            Some(&self.constraints),
         ]
         .into_iter()
         .flatten()
