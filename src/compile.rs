@@ -1,5 +1,6 @@
-//! From a symbolic model to compiled kernels: `(M, F)` fused, outputs, the Jacobian of the explicit
-//! right-hand side, and the planned solve `M ẋ = F`.
+//! From a symbolic model to compiled kernels: `(M, F)` fused, the explicit right-hand side
+//! `ẋ = M⁻¹F` with the solve inside the kernel, outputs, the Jacobian of the explicit right-hand
+//! side, and the planned numeric solve `M ẋ = F`.
 //!
 //! Kernel arrays, in call order: `t` (the time, 1), `x` (states, n), `r` (inputs, m), `p`
 //! (parameters, k; everything depending only on `p` is hoisted into the kernel's prelude), and for
@@ -11,6 +12,7 @@ use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, OpCounts};
 use sinew_sym::{Expr, Node};
 
 use crate::error::Error;
+use crate::explicit::explicit_rhs;
 use crate::linsolve::MassSolver;
 use crate::model::OdeModel;
 
@@ -30,6 +32,11 @@ pub struct CompiledModel {
     pub initial_state: Vec<f64>,
     /// `t, x, r, p → M (n·n, row-major), F (n)`.
     pub mass_forcing: Kernel,
+    /// `t, x, r, p → ẋ = M⁻¹F (n), pivot checks`: the solve unrolled in the kernel, the hot path of
+    /// every explicit method. See [`RhsChecks`] for the second output.
+    pub rhs: Kernel,
+    /// How to read the rhs kernel's pivot magnitudes.
+    pub rhs_checks: RhsChecks,
     /// `t, x, r, p → outputs`.
     pub outputs: Kernel,
     /// `t, x, r, p, v → ∂(F − M v)/∂x` (n·n, row-major): with `v = ẋ`, `M⁻¹` times it is the
@@ -44,6 +51,46 @@ pub struct CompiledModel {
     pub lower_s: f64,
     /// Seconds spent compiling.
     pub compile_s: f64,
+}
+
+/// Layout of the rhs kernel's second output (present when `len() > 0`): the magnitudes of the
+/// `direct` non-constant pivots of the substitution rows (must be nonzero), then the `block` pivots
+/// of the dense elimination, then the block's largest magnitude `s` (a block pivot must exceed
+/// `b·ε·s`, the numeric solver's test).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RhsChecks {
+    /// Number of direct-row pivots.
+    pub direct: usize,
+    /// Number of block pivots (the block size).
+    pub block: usize,
+}
+
+impl RhsChecks {
+    /// Length of the checks output.
+    pub fn len(&self) -> usize {
+        self.direct + self.block + usize::from(self.block > 0)
+    }
+
+    /// True when there is nothing to check (`M` is constant on its pivots).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether the in-kernel solve is trustworthy for these check values: every direct pivot
+    /// nonzero and finite, every block pivot above `b·ε·s`. False sends the caller to the numeric
+    /// solver, which names the singular row.
+    pub fn pass(&self, values: &[f64]) -> bool {
+        let (direct, rest) = values.split_at(self.direct);
+        if !direct.iter().all(|&p| p > 0.0 && p.is_finite()) {
+            return false;
+        }
+        if self.block == 0 {
+            return true;
+        }
+        let scale = rest[self.block];
+        let tiny = scale * f64::EPSILON * self.block as f64;
+        scale.is_finite() && rest[..self.block].iter().all(|&p| p > tiny)
+    }
 }
 
 fn spec(name: &str, model: &OdeModel) -> KernelSpec {
@@ -111,18 +158,38 @@ impl CompiledModel {
         let mf = spec("mass_forcing", model)
             .output("m", flat_m.iter().copied())
             .output("f", model.forcing.iter().copied());
+        let explicit = explicit_rhs(a, &flat_m, &model.forcing, &mass_solver);
+        let rhs_checks = RhsChecks {
+            direct: explicit.direct_pivots.len(),
+            block: explicit.block_pivots.len(),
+        };
+        let checks: Vec<Expr> = explicit
+            .direct_pivots
+            .iter()
+            .chain(&explicit.block_pivots)
+            .chain(&explicit.block_scale)
+            .copied()
+            .collect();
+        let mut rhs = spec("rhs", model).output("xdot", explicit.xdot.iter().copied());
+        if !checks.is_empty() {
+            rhs = rhs.output("checks", checks);
+        }
         let outs = spec("outputs", model).output("y", model.outputs.iter().map(|(_, e)| *e));
         let jacobian_ir = if options.jacobian {
             Some(Ir::lower(a, &jacobian_spec(model)?)?)
         } else {
             None
         };
-        let irs = [Ir::lower(a, &mf)?, Ir::lower(a, &outs)?];
+        let irs = [
+            Ir::lower(a, &mf)?,
+            Ir::lower(a, &outs)?,
+            Ir::lower(a, &rhs)?,
+        ];
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         let opts = CompileOptions::default();
-        let [mass_forcing, outputs] = irs.map(|ir| Kernel::from_ir(ir, &opts));
-        let (mass_forcing, outputs) = (mass_forcing?, outputs?);
+        let [mass_forcing, outputs, rhs] = irs.map(|ir| Kernel::from_ir(ir, &opts));
+        let (mass_forcing, outputs, rhs) = (mass_forcing?, outputs?, rhs?);
         let jacobian = jacobian_ir
             .map(|ir| Kernel::from_ir(ir, &opts))
             .transpose()?;
@@ -136,6 +203,8 @@ impl CompiledModel {
             initial_state: model.initial_state.clone(),
             mass_forcing_ops: mass_forcing.ir().op_counts(),
             mass_forcing,
+            rhs,
+            rhs_checks,
             outputs,
             jacobian,
             mass_solver,
@@ -148,6 +217,7 @@ impl CompiledModel {
     pub fn emit_c(&self) -> String {
         [
             Some(&self.mass_forcing),
+            Some(&self.rhs),
             Some(&self.outputs),
             self.jacobian.as_ref(),
         ]

@@ -16,6 +16,7 @@
 
 pub mod compile;
 pub mod error;
+mod explicit;
 pub mod import;
 pub mod init;
 pub mod linsolve;
@@ -26,7 +27,7 @@ pub mod simulate;
 pub mod trajectory;
 pub mod tutorial;
 
-pub use compile::{BuildOptions, CompiledModel};
+pub use compile::{BuildOptions, CompiledModel, RhsChecks};
 pub use error::Error;
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};

@@ -11,21 +11,21 @@
 /// One row solved directly: `ẋ[col] = (F[row] − Σ M[row][k]·ẋ[k]) / M[row][col]` over the already
 /// known columns `k`.
 #[derive(Debug, Clone)]
-struct DirectRow {
-    row: usize,
-    col: usize,
-    known: Vec<usize>,
+pub(crate) struct DirectRow {
+    pub(crate) row: usize,
+    pub(crate) col: usize,
+    pub(crate) known: Vec<usize>,
 }
 
 /// A reusable plan and workspace for `M ẋ = F` with a fixed sparsity pattern.
 #[derive(Debug, Clone)]
 pub struct MassSolver {
     n: usize,
-    direct: Vec<DirectRow>,
+    pub(crate) direct: Vec<DirectRow>,
     /// Rows and columns of the dense remainder, and the solved columns each block row couples to.
-    block_rows: Vec<usize>,
-    block_cols: Vec<usize>,
-    block_known: Vec<usize>,
+    pub(crate) block_rows: Vec<usize>,
+    pub(crate) block_cols: Vec<usize>,
+    pub(crate) block_known: Vec<usize>,
     lu: Vec<f64>,
     rhs: Vec<f64>,
     perm: Vec<usize>,

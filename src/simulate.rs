@@ -1,6 +1,7 @@
 //! Simulation: a compiled model, a scenario and solver options in; a trajectory out.
 //!
-//! The integrator sees the explicit system `ẋ = M⁻¹F` (the planned solve of [`MassSolver`]) with
+//! The integrator sees the explicit system `ẋ = M⁻¹F` (one kernel call: the solve is unrolled in
+//! the rhs kernel, with the planned numeric solve of [`MassSolver`] as the fallback) with
 //! the exact Jacobian `M⁻¹ ∂(F − M v)/∂x |_{v = ẋ}` from the Jacobian kernel. Piecewise-constant
 //! inputs switch exactly at their breaks: the breaks are the integrator's stop times and the inputs
 //! change when it enters a segment, so no step straddles a discontinuity.
@@ -49,6 +50,7 @@ impl Default for SimOptions {
 pub struct ModelSystem<'a> {
     model: &'a CompiledModel,
     schedule: InputSchedule,
+    rhs: Evaluator,
     mf: Evaluator,
     jac: Option<Evaluator>,
     solver: MassSolver,
@@ -62,22 +64,19 @@ pub struct ModelSystem<'a> {
 impl<'a> ModelSystem<'a> {
     /// A system for `model` at parameters `p` with inputs `schedule`.
     pub fn new(model: &'a CompiledModel, p: &[f64], schedule: InputSchedule) -> ModelSystem<'a> {
-        let mut mf = model.mass_forcing.evaluator();
-        mf.input_mut(3).copy_from_slice(p);
-        let mut jac = model.jacobian.as_ref().map(|k| k.evaluator());
-        if let Some(j) = &mut jac {
-            j.input_mut(3).copy_from_slice(p);
-        }
         let r0 = schedule.value_at(f64::NEG_INFINITY).to_vec();
-        mf.input_mut(2).copy_from_slice(&r0);
-        if let Some(j) = &mut jac {
-            j.input_mut(2).copy_from_slice(&r0);
-        }
+        let prepare = |k: &sinew_jit::Kernel| {
+            let mut e = k.evaluator();
+            e.input_mut(3).copy_from_slice(p);
+            e.input_mut(2).copy_from_slice(&r0);
+            e
+        };
         ModelSystem {
             model,
+            rhs: prepare(&model.rhs),
+            mf: prepare(&model.mass_forcing),
+            jac: model.jacobian.as_ref().map(prepare),
             schedule,
-            mf,
-            jac,
             solver: model.mass_solver.clone(),
             xdot: vec![0.0; model.n_states()],
             col: vec![0.0; model.n_states()],
@@ -89,17 +88,24 @@ impl<'a> ModelSystem<'a> {
     /// Sets the inputs in force at `t`.
     fn set_inputs(&mut self, t: f64) {
         let r = self.schedule.value_at(t);
+        self.rhs.input_mut(2).copy_from_slice(r);
         self.mf.input_mut(2).copy_from_slice(r);
         if let Some(j) = &mut self.jac {
             j.input_mut(2).copy_from_slice(r);
         }
     }
 
-    /// `ẋ` at `(t, x)` into `dx`; on a singular `M`, `dx` is NaN and the failure is recorded.
-    fn eval_rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> bool {
+    /// `M` and `F` at `(t, x)` into the `(M, F)` evaluator's outputs.
+    fn eval_mass_forcing(&mut self, t: f64, x: &[f64]) {
         self.mf.input_mut(0)[0] = t;
         self.mf.input_mut(1).copy_from_slice(x);
         self.mf.run();
+    }
+
+    /// `ẋ` at `(t, x)` into `dx` by the numeric solver; on a singular `M`, `dx` is NaN and the
+    /// failure is recorded.
+    fn solve_numeric(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> bool {
+        self.eval_mass_forcing(t, x);
         let (m, f) = (self.mf.output(0), self.mf.output(1));
         match self.solver.solve(m, f, dx) {
             Ok(()) => true,
@@ -108,6 +114,21 @@ impl<'a> ModelSystem<'a> {
                 dx.fill(f64::NAN);
                 false
             }
+        }
+    }
+
+    /// `ẋ` at `(t, x)` into `dx` by the rhs kernel (the solve inside it); when its pivot checks
+    /// fail, by the numeric solver, which reports the singular row.
+    fn eval_rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> bool {
+        self.rhs.input_mut(0)[0] = t;
+        self.rhs.input_mut(1).copy_from_slice(x);
+        self.rhs.run();
+        let checks = self.model.rhs_checks;
+        if checks.is_empty() || checks.pass(self.rhs.output(1)) {
+            dx.copy_from_slice(self.rhs.output(0));
+            true
+        } else {
+            self.solve_numeric(t, x, dx)
         }
     }
 }
@@ -127,7 +148,7 @@ impl System for ModelSystem<'_> {
             return false;
         }
         let mut xdot = std::mem::take(&mut self.xdot);
-        let ok = self.eval_rhs(t, x, &mut xdot);
+        let ok = self.solve_numeric(t, x, &mut xdot);
         if let (true, Some(je)) = (ok, &mut self.jac) {
             je.input_mut(0)[0] = t;
             je.input_mut(1).copy_from_slice(x);

@@ -12,7 +12,7 @@ fn setup() -> (OdeModel, Checks, CompiledModel) {
     (model, checks, compiled)
 }
 
-/// JIT `(M, F)` and the planned solve against the 50-digit reference at all 20 points. Relative
+/// JIT `(M, F)`, the planned solve and the rhs kernel against the 50-digit reference at all 20 points. Relative
 /// 1e-12 per entry (entries below 1e-8 of the largest compared absolutely): the kernel is ~600 f64
 /// operations whose rounding errors stay near 1e-14 relative (SymPy's own lambdify agrees with the
 /// reference to 1.5e-14 elementwise), and the 4 × 4 solve is well conditioned at these points.
@@ -24,6 +24,8 @@ fn jit_mass_forcing_and_xdot_match_reference() {
     ev.input_mut(3).copy_from_slice(&compiled.parameter_values);
     let mut solver = compiled.mass_solver.clone();
     let mut xdot = vec![0.0; n];
+    let mut rhs = compiled.rhs.evaluator();
+    rhs.input_mut(3).copy_from_slice(&compiled.parameter_values);
     assert_eq!(
         compiled.mass_solver.block_size(),
         4,
@@ -52,6 +54,13 @@ fn jit_mass_forcing_and_xdot_match_reference() {
         close(&f, &p.reference.forcing, "F");
         solver.solve(&m, &f, &mut xdot).unwrap();
         close(&xdot, &p.reference.xdot, "xdot");
+        // The rhs kernel (solve unrolled in the kernel, pivoting by selects) to the same bound.
+        rhs.input_mut(0)[0] = p.t;
+        rhs.input_mut(1).copy_from_slice(&p.x);
+        rhs.input_mut(2).copy_from_slice(&p.r);
+        rhs.run();
+        assert!(compiled.rhs_checks.pass(rhs.output(1)), "point {k}: pivots");
+        close(rhs.output(0), &p.reference.xdot, "rhs kernel xdot");
     }
 }
 
