@@ -32,7 +32,7 @@ pub use error::Error;
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};
 pub use native::ModelParts;
-pub use simulate::{ModelSystem, SimOptions, simulate};
+pub use simulate::{ModelSystem, SimOptions, Simulator, simulate};
 pub use sinew_jit as jit;
 pub use sinew_ode as ode;
 pub use sinew_sym as sym;

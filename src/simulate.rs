@@ -85,6 +85,21 @@ impl<'a> ModelSystem<'a> {
         }
     }
 
+    /// Makes the system ready for a new run at parameters `p` with inputs `schedule` (the kernels
+    /// recompute their parameter caches only if `p` changed).
+    pub fn reset(&mut self, p: &[f64], schedule: InputSchedule) {
+        let r0 = schedule.value_at(f64::NEG_INFINITY).to_vec();
+        self.schedule = schedule;
+        let evs = [Some(&mut self.rhs), Some(&mut self.mf), self.jac.as_mut()];
+        for e in evs.into_iter().flatten() {
+            if e.input(3) != p {
+                e.input_mut(3).copy_from_slice(p);
+            }
+            e.input_mut(2).copy_from_slice(&r0);
+        }
+        self.failure = None;
+    }
+
     /// Sets the inputs in force at `t`.
     fn set_inputs(&mut self, t: f64) {
         let r = self.schedule.value_at(t);
@@ -246,66 +261,111 @@ fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
 
 /// Simulates `scenario` (missing fields: the model's defaults, inputs zero). Samples at `t_eval` if
 /// given, else at every accepted step. On failure, [`Error::Integration`] carries the partial
-/// trajectory.
+/// trajectory. For many runs of one model, keep a [`Simulator`] per thread instead.
 pub fn simulate(
     model: &CompiledModel,
     scenario: &Scenario,
     opts: &SimOptions,
 ) -> Result<Trajectory, Error> {
-    let rs = resolve(model, scenario)?;
-    let mut solver = Solver::new(model.n_states());
-    simulate_with(model, &rs, opts, &mut solver)
+    Simulator::new(model).simulate(scenario, opts)
 }
 
-fn simulate_with(
-    model: &CompiledModel,
-    rs: &Resolved,
-    opts: &SimOptions,
-    solver: &mut Solver,
-) -> Result<Trajectory, Error> {
-    let mut sys = ModelSystem::new(model, &rs.p, rs.schedule.clone());
-    let mut options = Options::new(opts.method)
-        .rtol(opts.rtol)
-        .atol(opts.atol)
-        .max_steps(opts.max_steps)
-        .tstops(stops_within(&rs.schedule, rs.t0, rs.t1));
-    options = match &rs.t_eval {
-        Some(te) => options.t_eval(te.clone()),
-        None => options.every_step(true),
-    };
-    let start = Instant::now();
-    let result = solver.solve(&mut sys, rs.t0, rs.t1, &rs.x0, &options);
-    let integrate_s = start.elapsed().as_secs_f64();
-    let (solution, failure) = match result {
-        Ok(s) => (s, None),
-        Err(f) => {
-            let msg = match sys.failure {
-                Some((row, t)) => format!(
-                    "singular mass matrix (row {row}) at t = {t}; integrator: {} (last accepted t = {}, x = {:?})",
-                    f.error, f.t, f.x
-                ),
-                None => format!("{} (last accepted t = {}, x = {:?})", f.error, f.t, f.x),
-            };
-            (*f.solution, Some(msg))
+/// A reusable workspace for simulating one compiled model many times on one thread: the kernels'
+/// evaluators, the integrator's workspace and the outputs evaluator are allocated once, so a run
+/// allocates only its resolved scenario and its trajectory. Results are bit-identical to [`simulate`]'s (every run starts
+/// from a reset state: parameters reload the kernels' caches, the integrator picks its first step
+/// afresh).
+pub struct Simulator<'a> {
+    model: &'a CompiledModel,
+    sys: ModelSystem<'a>,
+    solver: Solver,
+    outputs: Evaluator,
+    with_outputs: bool,
+}
+
+impl<'a> Simulator<'a> {
+    /// A workspace for `model`.
+    pub fn new(model: &'a CompiledModel) -> Simulator<'a> {
+        let schedule = InputSchedule::constant(vec![0.0; model.n_inputs()]);
+        Simulator {
+            model,
+            sys: ModelSystem::new(model, &model.parameter_values, schedule),
+            solver: Solver::new(model.n_states()),
+            outputs: model.outputs.evaluator(),
+            with_outputs: true,
         }
-    };
-    let mut traj = Trajectory {
-        state_names: model.state_names.clone(),
-        t: solution.t.clone(),
-        x: solution.states().map(<[f64]>::to_vec).collect(),
-        outputs: Vec::new(),
-        stats: solution.stats,
-        failure,
-        timing: Default::default(),
-    };
-    traj.timing.integrate_s = integrate_s;
-    traj.outputs = eval_outputs(model, &rs.p, &rs.schedule, &traj.t, &traj.x);
-    match traj.failure.clone() {
-        None => Ok(traj),
-        Some(message) => Err(Error::Integration {
-            message,
-            partial: Box::new(traj),
-        }),
+    }
+
+    /// Whether trajectories carry the named outputs (default true). Sweeps whose metrics read only
+    /// states skip them: one outputs-kernel call per sample saved.
+    pub fn with_outputs(mut self, on: bool) -> Simulator<'a> {
+        self.with_outputs = on;
+        self
+    }
+
+    /// Simulates `scenario` as [`simulate`] does.
+    pub fn simulate(
+        &mut self,
+        scenario: &Scenario,
+        opts: &SimOptions,
+    ) -> Result<Trajectory, Error> {
+        let rs = resolve(self.model, scenario)?;
+        let model = self.model;
+        self.sys.reset(&rs.p, rs.schedule.clone());
+        let mut options = Options::new(opts.method)
+            .rtol(opts.rtol)
+            .atol(opts.atol)
+            .max_steps(opts.max_steps)
+            .tstops(stops_within(&rs.schedule, rs.t0, rs.t1));
+        options = match &rs.t_eval {
+            Some(te) => options.t_eval(te.clone()),
+            None => options.every_step(true),
+        };
+        let start = Instant::now();
+        let result = self
+            .solver
+            .solve(&mut self.sys, rs.t0, rs.t1, &rs.x0, &options);
+        let integrate_s = start.elapsed().as_secs_f64();
+        let (solution, failure) = match result {
+            Ok(s) => (s, None),
+            Err(f) => {
+                let msg = match self.sys.failure {
+                    Some((row, t)) => format!(
+                        "singular mass matrix (row {row}) at t = {t}; integrator: {} (last accepted t = {}, x = {:?})",
+                        f.error, f.t, f.x
+                    ),
+                    None => format!("{} (last accepted t = {}, x = {:?})", f.error, f.t, f.x),
+                };
+                (*f.solution, Some(msg))
+            }
+        };
+        let mut traj = Trajectory {
+            state_names: model.state_names.clone(),
+            x: solution.states().map(<[f64]>::to_vec).collect(),
+            t: solution.t,
+            outputs: Vec::new(),
+            stats: solution.stats,
+            failure,
+            timing: Default::default(),
+        };
+        traj.timing.integrate_s = integrate_s;
+        if self.with_outputs {
+            traj.outputs = eval_outputs(
+                model,
+                &mut self.outputs,
+                &rs.p,
+                &rs.schedule,
+                &traj.t,
+                &traj.x,
+            );
+        }
+        match traj.failure.clone() {
+            None => Ok(traj),
+            Some(message) => Err(Error::Integration {
+                message,
+                partial: Box::new(traj),
+            }),
+        }
     }
 }
 
@@ -321,13 +381,15 @@ fn stops_within(s: &InputSchedule, t0: f64, t1: f64) -> Vec<f64> {
 /// Every named output at every sample.
 fn eval_outputs(
     model: &CompiledModel,
+    ev: &mut Evaluator,
     p: &[f64],
     schedule: &InputSchedule,
     t: &[f64],
     x: &[Vec<f64>],
 ) -> Vec<(String, Vec<f64>)> {
-    let mut ev = model.outputs.evaluator();
-    ev.input_mut(3).copy_from_slice(p);
+    if ev.input(3) != p {
+        ev.input_mut(3).copy_from_slice(p);
+    }
     let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); model.output_names.len()];
     for (ts, xs) in t.iter().zip(x) {
         ev.input_mut(0)[0] = *ts;

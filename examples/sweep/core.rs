@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use sinew::import::{InputSchedule, Scenario};
 use sinew::ode::Method;
-use sinew::{CompiledModel, Error, InitOptions, OdeModel, SimOptions, Trajectory};
+use sinew::{CompiledModel, Error, InitOptions, OdeModel, SimOptions, Simulator, Trajectory};
 
 /// Everything that can be wrong with a spec, a command line or a shard file.
 #[derive(Debug, thiserror::Error)]
@@ -670,44 +670,52 @@ pub fn run_sweep(
         .build()
         .map_err(|e| invalid("threads", e.to_string()))?;
     let opts = plan.options;
+    let needs_outputs = plan.metrics.iter().any(|m| {
+        let (Metric::Final(s) | Metric::Min(s) | Metric::Max(s) | Metric::Integral(s)) = m;
+        matches!(s, Source::Output(_))
+    });
     let rows = pool.install(|| {
         runs.par_iter()
             .zip(scenarios.par_iter())
-            .map(|(&i, (sc, fail))| {
-                let mut row = Row {
-                    run: i,
-                    failure: fail.clone(),
-                    params: plan.points[i].clone(),
-                    metrics: Vec::new(),
-                    stats: [0; 3],
-                };
-                if row.failure.is_none() {
-                    let result = sc
-                        .input_schedule
-                        .as_ref()
-                        .map_or(Ok(()), |s| {
-                            s.validate(compiled.n_inputs(), "input_schedule")
-                        })
-                        .map_err(Error::from)
-                        .and_then(|()| sinew::simulate(compiled, sc, &opts));
-                    match result {
-                        Ok(traj) => {
-                            row.metrics = plan.metrics.iter().map(|&m| metric(&traj, m)).collect();
-                            row.stats = stats(&traj);
+            .map_init(
+                || Simulator::new(compiled).with_outputs(needs_outputs),
+                |sim, (&i, (sc, fail))| {
+                    let mut row = Row {
+                        run: i,
+                        failure: fail.clone(),
+                        params: plan.points[i].clone(),
+                        metrics: Vec::new(),
+                        stats: [0; 3],
+                    };
+                    if row.failure.is_none() {
+                        let result = sc
+                            .input_schedule
+                            .as_ref()
+                            .map_or(Ok(()), |s| {
+                                s.validate(compiled.n_inputs(), "input_schedule")
+                            })
+                            .map_err(Error::from)
+                            .and_then(|()| sim.simulate(sc, &opts));
+                        match result {
+                            Ok(traj) => {
+                                row.metrics =
+                                    plan.metrics.iter().map(|&m| metric(&traj, m)).collect();
+                                row.stats = stats(&traj);
+                            }
+                            Err(Error::Integration { message, partial }) => {
+                                row.stats = stats(&partial);
+                                row.failure = Some(format!("integration failed: {message}"));
+                            }
+                            Err(e) => row.failure = Some(e.to_string()),
                         }
-                        Err(Error::Integration { message, partial }) => {
-                            row.stats = stats(&partial);
-                            row.failure = Some(format!("integration failed: {message}"));
-                        }
-                        Err(e) => row.failure = Some(e.to_string()),
                     }
-                }
-                if let Some(m) = &mut row.failure {
-                    *m = m.replace(['\n', '\r'], " ");
-                }
-                tick();
-                row
-            })
+                    if let Some(m) = &mut row.failure {
+                        *m = m.replace(['\n', '\r'], " ");
+                    }
+                    tick();
+                    row
+                },
+            )
             .collect()
     });
     Ok(rows)
