@@ -35,8 +35,12 @@
 //! and its message; the others go on. Rows are in run order and bit-for-bit independent of
 //! `--threads`.
 //!
-//! The model is compiled once and shared by reference across the rayon threads; each run calls
-//! `sinew::simulate` with its own solver workspace, so no state leaks from one run to the next.
+//! The model is compiled once and shared by reference across the rayon threads; each worker keeps
+//! one `sinew::Simulator` (kernel evaluators and integrator workspace, reset between runs, so no
+//! state leaks from one run to the next and rows stay bit-identical for any thread count). Outputs
+//! are evaluated only when a metric reads one. Ctrl-C stops starting runs, lets the running ones
+//! finish, writes the finished rows and exits with an `interrupted` error (run `merge --expect` on
+//! the pieces to find the missing runs).
 //! For a constrained model the consistent initial states are solved first, sequentially (the
 //! symbolic model is single-threaded), once per distinct value of the parameters the constraints
 //! depend on: sweeping the tutorial's `k` or excitation costs one solve, sweeping `lC` one per run
@@ -67,6 +71,8 @@
 use std::error::Error as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -223,10 +229,22 @@ fn run(argv: &[String]) -> Result<(), SweepError> {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
+    // Ctrl-C: stop starting runs, let the running ones finish, write what is done.
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
+        eprintln!("warning: no Ctrl-C handler ({e}); an interrupt loses the sweep");
+    }
     let t = Instant::now();
-    let rows = core::run_sweep(&compiled, Some(&model), &plan, &runs, args.threads, &|| {
-        bar.inc(1)
-    })?;
+    let rows = core::run_sweep_until(
+        &compiled,
+        Some(&model),
+        &plan,
+        &runs,
+        args.threads,
+        &|| bar.inc(1),
+        &stop,
+    )?;
     bar.finish_and_clear();
     let failed = rows.iter().filter(|r| r.failure.is_some()).count();
     let secs = t.elapsed().as_secs_f64();
@@ -239,6 +257,12 @@ fn run(argv: &[String]) -> Result<(), SweepError> {
     match &args.out {
         Some(p) => write(p, &csv)?,
         None => print!("{csv}"),
+    }
+    if rows.len() < runs.len() {
+        return Err(SweepError::Interrupted {
+            done: rows.len(),
+            total: runs.len(),
+        });
     }
     Ok(())
 }

@@ -298,3 +298,31 @@ fn tutorial_geometry_sweeps_solve_the_constraints_per_run() {
     // A longer upper arm needs a different elbow angle to reach the same lever.
     assert!((q4[0] - q4[1]).abs() > 1e-3, "{q4:?}");
 }
+
+/// Ctrl-C's path: a stop flag raised after a few runs ends the sweep early; the rows that come back
+/// are finished runs in run order, each identical to the uninterrupted sweep's row.
+#[test]
+fn a_stopped_sweep_returns_its_finished_rows() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let (model, compiled) = oscillator();
+    let plan = Plan::new(&lhs_spec(), &compiled).unwrap();
+    let all: Vec<usize> = (0..plan.points.len()).collect();
+    let full = sweep(&model, &compiled, &plan, &all, 1);
+    let (stop, done) = (AtomicBool::new(false), AtomicUsize::new(0));
+    let tick = || {
+        if done.fetch_add(1, Ordering::Relaxed) + 1 == 5 {
+            stop.store(true, Ordering::Relaxed);
+        }
+    };
+    let part =
+        core::run_sweep_until(&compiled, Some(&model), &plan, &all, 1, &tick, &stop).unwrap();
+    assert!(
+        (5..all.len()).contains(&part.len()),
+        "{} rows after a stop at 5",
+        part.len()
+    );
+    assert!(part.windows(2).all(|w| w[0].run < w[1].run), "run order");
+    for row in &part {
+        assert_eq!(row, &full[row.run], "run {}", row.run);
+    }
+}

@@ -4,6 +4,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -40,6 +41,16 @@ pub enum SweepError {
     /// A bad command line.
     #[error("command line: {0}")]
     Usage(String),
+    /// Ctrl-C stopped the sweep; the finished rows were written.
+    #[error(
+        "interrupted: {done} of {total} runs done and written; rerun the missing ones by comparing run indices (merge --expect tells which)"
+    )]
+    Interrupted {
+        /// Runs finished and written.
+        done: usize,
+        /// Runs asked for.
+        total: usize,
+    },
     /// A shard CSV that cannot be merged.
     #[error("merge: {file}: {message}")]
     Merge {
@@ -626,6 +637,7 @@ pub struct Row {
 /// Runs `runs` (indices into `plan.points`) on `threads` threads, sharing `compiled`; `model`
 /// (when given and constrained) makes each run's initial state consistent first. Rows come back in
 /// the order of `runs`, identical for any thread count. `tick` is called after every run.
+#[allow(dead_code)] // the binary calls `run_sweep_until`; tests and benches include this file
 pub fn run_sweep(
     compiled: &CompiledModel,
     model: Option<&OdeModel>,
@@ -633,6 +645,21 @@ pub fn run_sweep(
     runs: &[usize],
     threads: usize,
     tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Row>, SweepError> {
+    let never = AtomicBool::new(false);
+    run_sweep_until(compiled, model, plan, runs, threads, tick, &never)
+}
+
+/// [`run_sweep`] that stops starting runs once `stop` is set (Ctrl-C): the runs already finished
+/// come back, in run order (a subset of `runs`, each row identical to an uninterrupted sweep's).
+pub fn run_sweep_until(
+    compiled: &CompiledModel,
+    model: Option<&OdeModel>,
+    plan: &Plan,
+    runs: &[usize],
+    threads: usize,
+    tick: &(dyn Fn() + Sync),
+    stop: &AtomicBool,
 ) -> Result<Vec<Row>, SweepError> {
     // The symbolic model is single-threaded: solve the constraints up front, in run order, once
     // per distinct value of the parameters the constraints depend on.
@@ -680,6 +707,9 @@ pub fn run_sweep(
             .map_init(
                 || Simulator::new(compiled).with_outputs(needs_outputs),
                 |sim, (&i, (sc, fail))| {
+                    if stop.load(Ordering::Relaxed) {
+                        return None;
+                    }
                     let mut row = Row {
                         run: i,
                         failure: fail.clone(),
@@ -713,12 +743,12 @@ pub fn run_sweep(
                         *m = m.replace(['\n', '\r'], " ");
                     }
                     tick();
-                    row
+                    Some(row)
                 },
             )
-            .collect()
+            .collect::<Vec<Option<Row>>>()
     });
-    Ok(rows)
+    Ok(rows.into_iter().flatten().collect())
 }
 
 fn stats(t: &Trajectory) -> [usize; 3] {
