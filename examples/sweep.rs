@@ -41,10 +41,9 @@
 //! are evaluated only when a metric reads one. Ctrl-C stops starting runs, lets the running ones
 //! finish, writes the finished rows and exits with an `interrupted` error (run `merge --expect` on
 //! the pieces to find the missing runs).
-//! For a constrained model the consistent initial states are solved first, sequentially (the
-//! symbolic model is single-threaded), once per distinct value of the parameters the constraints
-//! depend on: sweeping the tutorial's `k` or excitation costs one solve, sweeping `lC` one per run
-//! (about 0.25 ms each, which bounds the parallel speed-up of geometry sweeps).
+//! For a constrained model each run's initial state is made consistent with its parameters by
+//! Newton's method on the compiled constraint kernels (`CompiledModel::consistent_state`), inside
+//! the parallel loop, so geometry sweeps (the tutorial's `lC`, `dC`, …) scale like the others.
 //!
 //! CSV columns: `run,status,message,<swept names>,<metrics>,nfev,naccept,nreject`.
 //!

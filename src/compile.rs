@@ -13,6 +13,7 @@ use sinew_sym::{Expr, Node};
 
 use crate::error::Error;
 use crate::explicit::explicit_rhs;
+use crate::init::{InitError, InitOptions, levels, newton_with, residual_and_jacobian};
 use crate::linsolve::MassSolver;
 use crate::model::OdeModel;
 
@@ -45,6 +46,9 @@ pub struct CompiledModel {
     pub jacobian: Option<Kernel>,
     /// The planned solve of `M ẋ = F`.
     pub mass_solver: MassSolver,
+    /// The constraint levels compiled for [`CompiledModel::consistent_state`], or why the model's
+    /// constraints cannot be solved (no partition, counts that differ).
+    pub constraints: Result<Vec<ConstraintKernel>, InitError>,
     /// IR operation counts of the `(M, F)` kernel.
     pub mass_forcing_ops: OpCounts,
     /// Seconds spent lowering (building the specs and the symbolic Jacobian included).
@@ -91,6 +95,16 @@ impl RhsChecks {
         let tiny = scale * f64::EPSILON * self.block as f64;
         scale.is_finite() && rest[..self.block].iter().all(|&p| p > tiny)
     }
+}
+
+/// One level of constraints compiled: `t, x, r, p → g (m), ∂g/∂x_dep (m × m, row-major)`.
+pub struct ConstraintKernel {
+    /// "holonomic" or "velocity".
+    pub what: &'static str,
+    /// The states the level determines.
+    pub dependent: Vec<usize>,
+    /// The kernel.
+    pub kernel: Kernel,
 }
 
 fn spec(name: &str, model: &OdeModel) -> KernelSpec {
@@ -185,6 +199,24 @@ impl CompiledModel {
             Ir::lower(a, &outs)?,
             Ir::lower(a, &rhs)?,
         ];
+        let constraint_irs = match levels(model).and_then(|ls| {
+            ls.iter()
+                .map(|l| {
+                    let e = residual_and_jacobian(model, l.constraints, l.dependent, l.what)?;
+                    let m = l.constraints.len();
+                    let s = spec(l.what, model)
+                        .output("g", e[..m].iter().copied())
+                        .output("jac", e[m..].iter().copied());
+                    Ok((l.what, l.dependent.to_vec(), s))
+                })
+                .collect::<Result<Vec<_>, InitError>>()
+        }) {
+            Ok(specs) => Ok(specs
+                .into_iter()
+                .map(|(w, d, s)| Ok((w, d, Ir::lower(a, &s)?)))
+                .collect::<Result<Vec<_>, Error>>()?),
+            Err(e) => Err(e),
+        };
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         let opts = CompileOptions::default();
@@ -193,6 +225,19 @@ impl CompiledModel {
         let jacobian = jacobian_ir
             .map(|ir| Kernel::from_ir(ir, &opts))
             .transpose()?;
+        let constraints = match constraint_irs {
+            Ok(irs) => Ok(irs
+                .into_iter()
+                .map(|(what, dependent, ir)| {
+                    Ok(ConstraintKernel {
+                        what,
+                        dependent,
+                        kernel: Kernel::from_ir(ir, &opts)?,
+                    })
+                })
+                .collect::<Result<Vec<_>, Error>>()?),
+            Err(e) => Err(e),
+        };
         let compile_s = start.elapsed().as_secs_f64();
         Ok(CompiledModel {
             state_names: model.state_names.clone(),
@@ -208,6 +253,7 @@ impl CompiledModel {
             outputs,
             jacobian,
             mass_solver,
+            constraints,
             lower_s,
             compile_s,
         })
@@ -226,6 +272,45 @@ impl CompiledModel {
         .map(|k| sinew_jit::emit_c(k.ir()))
         .collect::<Vec<_>>()
         .join("\n")
+    }
+
+    /// The state `x0` with its dependent coordinates and speeds changed so that the constraints
+    /// hold at parameters `p`: the damped Newton iteration of [`crate::consistent_state`] on the
+    /// compiled constraint kernels (at `t = 0`, inputs zero). Safe to call from many threads.
+    pub fn consistent_state(
+        &self,
+        x0: &[f64],
+        p: &[f64],
+        opts: InitOptions,
+    ) -> Result<Vec<f64>, InitError> {
+        let levels = self.constraints.as_ref().map_err(Clone::clone)?;
+        for (what, v, n) in [
+            ("initial_state", x0, self.n_states()),
+            ("parameter_values", p, self.n_parameters()),
+        ] {
+            if v.len() != n {
+                return Err(InitError::Shape {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
+            }
+        }
+        let mut x = x0.to_vec();
+        for level in levels {
+            let mut ev = level.kernel.evaluator();
+            ev.input_mut(3).copy_from_slice(p);
+            let m = level.dependent.len();
+            newton_with(m, &level.dependent, &mut x, opts, level.what, |x| {
+                ev.input_mut(1).copy_from_slice(x);
+                ev.run();
+                let mut v = Vec::with_capacity(m + m * m);
+                v.extend_from_slice(ev.output(0));
+                v.extend_from_slice(ev.output(1));
+                Ok(v)
+            })?;
+        }
+        Ok(x)
     }
 
     /// Number of states.

@@ -1,8 +1,10 @@
 //! Consistent initial conditions: Newton on the holonomic constraints for the dependent coordinates,
 //! then the velocity constraints for the dependent speeds — what the tutorial does with `fsolve`.
 //!
-//! Runs once per simulation on the symbolic interpreter (the constraints and their Jacobians are a few
-//! hundred operations), so it needs no compiled kernel and is independent of the JIT.
+//! Two ways to run the same Newton iteration: [`consistent_state`] on the symbolic interpreter (no
+//! compiled kernel needed; the arena is single-threaded), and
+//! [`CompiledModel::consistent_state`](crate::CompiledModel::consistent_state) on JIT kernels of
+//! the residuals and their Jacobians (about 100× faster, callable from every thread of a sweep).
 
 use sinew_sym::{Expr, FxHashMap};
 
@@ -64,6 +66,16 @@ pub enum InitError {
         /// The constraint index.
         index: usize,
     },
+    /// The state or parameter vector has the wrong length.
+    #[error("{what}: expected {expected} values, got {got}")]
+    Shape {
+        /// `initial_state` or `parameter_values`.
+        what: &'static str,
+        /// Required length.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
     /// The expressions could not be evaluated (an unbound atom).
     #[error(transparent)]
     Sym(#[from] sinew_sym::SymError),
@@ -88,7 +100,9 @@ impl Default for InitOptions {
 }
 
 /// The state `x0` with its dependent coordinates and speeds changed so that the holonomic and velocity
-/// constraints hold at parameters `p`. A model without constraints returns `x0` unchanged.
+/// constraints hold at parameters `p`. A model without constraints returns `x0` unchanged. This runs
+/// on the symbolic interpreter; [`CompiledModel::consistent_state`](crate::CompiledModel::consistent_state)
+/// does the same on compiled kernels, from any thread.
 pub fn consistent_state(
     model: &OdeModel,
     x0: &[f64],
@@ -96,37 +110,57 @@ pub fn consistent_state(
     opts: InitOptions,
 ) -> Result<Vec<f64>, InitError> {
     let mut x = x0.to_vec();
+    for level in levels(model)? {
+        newton(
+            model,
+            level.constraints,
+            level.dependent,
+            &mut x,
+            p,
+            opts,
+            level.what,
+        )?;
+    }
+    Ok(x)
+}
+
+/// One level of constraints: holonomic (solved for the dependent coordinates) or velocity (for
+/// the dependent speeds), in the order they must be solved.
+pub(crate) struct Level<'m> {
+    /// "holonomic" or "velocity".
+    pub what: &'static str,
+    /// The residual expressions.
+    pub constraints: &'m [Expr],
+    /// Indices of the states they determine.
+    pub dependent: &'m [usize],
+}
+
+/// The model's constraint levels, checking that each has a partition.
+pub(crate) fn levels(model: &OdeModel) -> Result<Vec<Level<'_>>, InitError> {
+    let mut out = Vec::new();
     if !model.holonomic.is_empty() {
         let part = model.coordinates.as_ref().ok_or(InitError::NoPartition {
             what: "holonomic",
             field: "coordinates",
         })?;
-        newton(
-            model,
-            &model.holonomic,
-            &part.dependent,
-            &mut x,
-            p,
-            opts,
-            "holonomic",
-        )?;
+        out.push(Level {
+            what: "holonomic",
+            constraints: &model.holonomic,
+            dependent: &part.dependent,
+        });
     }
     if !model.velocity_constraints.is_empty() {
         let part = model.speeds.as_ref().ok_or(InitError::NoPartition {
             what: "velocity",
             field: "speeds",
         })?;
-        newton(
-            model,
-            &model.velocity_constraints,
-            &part.dependent,
-            &mut x,
-            p,
-            opts,
-            "velocity",
-        )?;
+        out.push(Level {
+            what: "velocity",
+            constraints: &model.velocity_constraints,
+            dependent: &part.dependent,
+        });
     }
-    Ok(x)
+    Ok(out)
 }
 
 fn newton(
@@ -138,24 +172,8 @@ fn newton(
     opts: InitOptions,
     what: &'static str,
 ) -> Result<(), InitError> {
+    let exprs = residual_and_jacobian(model, g, dependent, what)?;
     let a = &model.arena;
-    let m = g.len();
-    if dependent.len() != m {
-        return Err(InitError::Count {
-            what,
-            constraints: m,
-            dependent: dependent.len(),
-        });
-    }
-    // Residuals then the Jacobian (row-major m × m), evaluated together so they share subexpressions.
-    let mut exprs: Vec<Expr> = g.to_vec();
-    for &gi in g {
-        for &j in dependent {
-            exprs.push(a.diff(gi, model.states[j])?);
-        }
-    }
-    let mut solver =
-        MassSolver::new(m, &vec![true; m * m]).expect("a full pattern has no empty row");
     let time = model.time;
     let eval = |x: &[f64]| -> Result<Vec<f64>, InitError> {
         let mut values: FxHashMap<Expr, f64> = FxHashMap::default();
@@ -166,6 +184,47 @@ fn newton(
         values.extend(model.inputs.iter().map(|&r| (r, 0.0)));
         Ok(a.eval_many(&exprs, |atom| values.get(&atom).copied())?)
     };
+    newton_with(g.len(), dependent, x, opts, what, eval)
+}
+
+/// The residuals `g` then their Jacobian with respect to the `dependent` states (row-major
+/// m × m), as one list so that evaluations share subexpressions.
+pub(crate) fn residual_and_jacobian(
+    model: &OdeModel,
+    g: &[Expr],
+    dependent: &[usize],
+    what: &'static str,
+) -> Result<Vec<Expr>, InitError> {
+    let a = &model.arena;
+    let m = g.len();
+    if dependent.len() != m {
+        return Err(InitError::Count {
+            what,
+            constraints: m,
+            dependent: dependent.len(),
+        });
+    }
+    let mut exprs: Vec<Expr> = g.to_vec();
+    for &gi in g {
+        for &j in dependent {
+            exprs.push(a.diff(gi, model.states[j])?);
+        }
+    }
+    Ok(exprs)
+}
+
+/// Damped Newton on `m` constraints for the `dependent` entries of `x`; `eval(x)` returns the
+/// residuals then the row-major Jacobian.
+pub(crate) fn newton_with(
+    m: usize,
+    dependent: &[usize],
+    x: &mut [f64],
+    opts: InitOptions,
+    what: &'static str,
+    mut eval: impl FnMut(&[f64]) -> Result<Vec<f64>, InitError>,
+) -> Result<(), InitError> {
+    let mut solver =
+        MassSolver::new(m, &vec![true; m * m]).expect("a full pattern has no empty row");
     let worst = |v: &[f64]| {
         v[..m]
             .iter()

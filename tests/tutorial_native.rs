@@ -42,6 +42,38 @@ fn initial_configuration_matches_tutorial() {
             "printed to 8 decimals"
         );
     }
+    // The same Newton iteration on the compiled constraint kernels: both stop below the 1e-13
+    // residual tolerance on a well-conditioned 3 × 3 system (Jacobian entries ~0.1–1 m), so the
+    // two answers agree to ~1e-12.
+    let compiled = CompiledModel::build(&model, sinew::BuildOptions { jacobian: false }).unwrap();
+    let xc = compiled
+        .consistent_state(
+            &model.initial_state,
+            &model.parameter_values,
+            InitOptions::default(),
+        )
+        .unwrap();
+    for (i, (a, b)) in xc.iter().zip(&x).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12,
+            "state {i}: compiled {a} vs interpreted {b}"
+        );
+    }
+    let wrong = compiled.consistent_state(
+        &model.initial_state[1..],
+        &model.parameter_values,
+        InitOptions::default(),
+    );
+    assert!(
+        matches!(
+            wrong,
+            Err(sinew::InitError::Shape {
+                what: "initial_state",
+                ..
+            })
+        ),
+        "{wrong:?}"
+    );
 }
 
 /// `(M, F)` and the outputs at the 20 reference points to relative 1e-12 (entries below 1e-8 of the

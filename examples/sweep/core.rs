@@ -2,7 +2,8 @@
 //! list (grid, uniform, Latin hypercube), validation of every name against the compiled model,
 //! parallel execution with rayon, metrics, and the CSV writer, reader and shard merger.
 
-use std::collections::{BTreeMap, HashMap};
+use std::borrow::Cow;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -661,37 +662,11 @@ pub fn run_sweep_until(
     tick: &(dyn Fn() + Sync),
     stop: &AtomicBool,
 ) -> Result<Vec<Row>, SweepError> {
-    // The symbolic model is single-threaded: solve the constraints up front, in run order, once
-    // per distinct value of the parameters the constraints depend on.
+    // Constrained models: each run's initial state is made consistent on the compiled constraint
+    // kernels, inside the parallel loop.
     let constrained =
-        model.filter(|m| !m.holonomic.is_empty() || !m.velocity_constraints.is_empty());
-    let relevant: Vec<usize> = constrained.map_or_else(Vec::new, |m| {
-        let mut roots = m.holonomic.clone();
-        roots.extend(&m.velocity_constraints);
-        let atoms = m.arena.atoms(&roots);
-        (0..m.parameters.len())
-            .filter(|&k| atoms.binary_search(&m.parameters[k]).is_ok())
-            .collect()
-    });
-    let mut cache: HashMap<Vec<u64>, Result<Vec<f64>, String>> = HashMap::new();
-    let mut scenarios: Vec<(Scenario, Option<String>)> = Vec::with_capacity(runs.len());
-    for &i in runs {
-        let mut sc = plan.scenario(compiled, i);
-        let mut fail = None;
-        if let Some(m) = constrained {
-            let p = sc.parameter_values.clone().unwrap_or_default();
-            let key: Vec<u64> = relevant.iter().map(|&k| p[k].to_bits()).collect();
-            let x0 = cache.entry(key).or_insert_with(|| {
-                sinew::consistent_state(m, &compiled.initial_state, &p, InitOptions::default())
-                    .map_err(|e| format!("initial state: {e}"))
-            });
-            match x0 {
-                Ok(x0) => sc.initial_state = Some(x0.clone()),
-                Err(e) => fail = Some(e.clone()),
-            }
-        }
-        scenarios.push((sc, fail));
-    }
+        model.is_some_and(|m| !m.holonomic.is_empty() || !m.velocity_constraints.is_empty());
+    let scenarios: Vec<Scenario> = runs.iter().map(|&i| plan.scenario(compiled, i)).collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
@@ -706,13 +681,29 @@ pub fn run_sweep_until(
             .zip(scenarios.par_iter())
             .map_init(
                 || Simulator::new(compiled).with_outputs(needs_outputs),
-                |sim, (&i, (sc, fail))| {
+                |sim, (&i, sc)| {
                     if stop.load(Ordering::Relaxed) {
                         return None;
                     }
+                    let mut sc = Cow::Borrowed(sc);
+                    let mut fail = None;
+                    if constrained {
+                        let p = sc
+                            .parameter_values
+                            .as_deref()
+                            .unwrap_or(&compiled.parameter_values);
+                        match compiled.consistent_state(
+                            &compiled.initial_state,
+                            p,
+                            InitOptions::default(),
+                        ) {
+                            Ok(x0) => sc.to_mut().initial_state = Some(x0),
+                            Err(e) => fail = Some(format!("initial state: {e}")),
+                        }
+                    }
                     let mut row = Row {
                         run: i,
-                        failure: fail.clone(),
+                        failure: fail,
                         params: plan.points[i].clone(),
                         metrics: Vec::new(),
                         stats: [0; 3],
@@ -725,7 +716,7 @@ pub fn run_sweep_until(
                                 s.validate(compiled.n_inputs(), "input_schedule")
                             })
                             .map_err(Error::from)
-                            .and_then(|()| sim.simulate(sc, &opts));
+                            .and_then(|()| sim.simulate(&sc, &opts));
                         match result {
                             Ok(traj) => {
                                 row.metrics =
