@@ -1,7 +1,7 @@
 //! Parameter sweeps: one compiled model, many runs in parallel, one CSV row per run.
 //!
 //! ```text
-//! cargo run --release --example sweep -- SPEC.json [--model FILE.json] [--threads N] [--shard K/N] [--out results.csv]
+//! cargo run --release --example sweep -- SPEC.json [--model FILE.json] [--threads N] [--shard K/N] [--out results.csv] [--trajectories DIR]
 //! cargo run --release --example sweep -- merge OUT.csv SHARD1.csv SHARD2.csv ... [--expect RUNS]
 //! ```
 //!
@@ -47,6 +47,10 @@
 //!
 //! CSV columns: `run,status,message,<swept names>,<metrics>,nfev,naccept,nreject`.
 //!
+//! Full trajectories for a subset of runs: `"trajectories": {"runs": [0, 17], "every": 100}` in
+//! the spec keeps runs 0 and 17 and every 100th run, written as `DIR/run_<i>.csv` (states and
+//! outputs at the samples) with `--trajectories DIR`.
+//!
 //! ## On a cluster (SLURM array)
 //!
 //! Shard `K` of `N` (`K` in `0..N`) runs the run indices `i` with `i % N == K`:
@@ -89,9 +93,10 @@ struct Args {
     threads: usize,
     shard: (usize, usize),
     out: Option<PathBuf>,
+    trajectories: Option<PathBuf>,
 }
 
-const USAGE: &str = "usage: sweep SPEC.json [--model FILE.json] [--threads N] [--shard K/N] [--out results.csv]\n       sweep merge OUT.csv SHARD.csv... [--expect RUNS]";
+const USAGE: &str = "usage: sweep SPEC.json [--model FILE.json] [--threads N] [--shard K/N] [--out results.csv] [--trajectories DIR]\n       sweep merge OUT.csv SHARD.csv... [--expect RUNS]";
 
 fn usage(msg: impl std::fmt::Display) -> SweepError {
     SweepError::Usage(format!("{msg}\n{USAGE}"))
@@ -104,6 +109,7 @@ fn parse_args(argv: &[String]) -> Result<Args, SweepError> {
         threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
         shard: (0, 1),
         out: None,
+        trajectories: None,
     };
     let mut spec = None;
     let mut it = argv.iter();
@@ -116,6 +122,7 @@ fn parse_args(argv: &[String]) -> Result<Args, SweepError> {
         match a.as_str() {
             "--model" => args.model = Some(value("--model")?.into()),
             "--out" => args.out = Some(value("--out")?.into()),
+            "--trajectories" => args.trajectories = Some(value("--trajectories")?.into()),
             "--threads" => {
                 let v = value("--threads")?;
                 args.threads = v.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
@@ -209,6 +216,11 @@ fn run(argv: &[String]) -> Result<(), SweepError> {
         },
     )?;
     let plan = Plan::new(&spec, &compiled)?;
+    if plan.keeps_trajectories() && args.trajectories.is_none() {
+        return Err(usage(
+            "the spec keeps trajectories: give --trajectories DIR to say where they go",
+        ));
+    }
     let runs = plan.shard(args.shard.0, args.shard.1);
     eprintln!(
         "model {} built and compiled in {:.2} s; {} of {} runs (shard {}/{}) on {} threads",
@@ -256,6 +268,27 @@ fn run(argv: &[String]) -> Result<(), SweepError> {
     match &args.out {
         Some(p) => write(p, &csv)?,
         None => print!("{csv}"),
+    }
+    if let Some(dir) = &args.trajectories {
+        std::fs::create_dir_all(dir).map_err(|source| SweepError::Io {
+            path: dir.display().to_string(),
+            source,
+        })?;
+        let mut written = 0;
+        for row in &rows {
+            if let Some(traj) = &row.trajectory {
+                let path = dir.join(format!("run_{}.csv", row.run));
+                let mut text = Vec::new();
+                traj.write_csv(&mut text)
+                    .and_then(|()| std::fs::write(&path, &text))
+                    .map_err(|source| SweepError::Io {
+                        path: path.display().to_string(),
+                        source,
+                    })?;
+                written += 1;
+            }
+        }
+        eprintln!("{written} trajectories written to {}", dir.display());
     }
     if rows.len() < runs.len() {
         return Err(SweepError::Interrupted {

@@ -326,3 +326,43 @@ fn a_stopped_sweep_returns_its_finished_rows() {
         assert_eq!(row, &full[row.run], "run {}", row.run);
     }
 }
+
+/// `trajectories` keeps exactly the selected runs' full trajectories, each equal to a direct
+/// simulation of that run (same scenario, same options: bit-identical), and a bad index is named.
+#[test]
+fn selected_runs_keep_their_trajectories() {
+    let (model, compiled) = oscillator();
+    let mut s = lhs_spec();
+    s.trajectories = Some(core::TrajectorySubset {
+        runs: vec![5],
+        every: Some(10),
+    });
+    let plan = Plan::new(&s, &compiled).unwrap();
+    let all: Vec<usize> = (0..plan.points.len()).collect();
+    let rows = sweep(&model, &compiled, &plan, &all, 2);
+    let kept: Vec<usize> = rows
+        .iter()
+        .filter(|r| r.trajectory.is_some())
+        .map(|r| r.run)
+        .collect();
+    assert_eq!(kept, [0, 5, 10, 20]);
+    let opts = sinew::SimOptions {
+        rtol: 1e-6,
+        atol: 1e-8,
+        ..Default::default()
+    };
+    let direct = sinew::simulate(&compiled, &plan.scenario(&compiled, 5), &opts).unwrap();
+    let traj = rows[5].trajectory.as_ref().unwrap();
+    assert_eq!(traj.t, direct.t);
+    assert_eq!(traj.x, direct.x);
+    assert_eq!(traj.outputs, direct.outputs, "outputs kept too");
+    s.trajectories = Some(core::TrajectorySubset {
+        runs: vec![24],
+        every: None,
+    });
+    let err = Plan::new(&s, &compiled).unwrap_err().to_string();
+    assert!(
+        err.contains("trajectories.runs") && err.contains("24"),
+        "{err}"
+    );
+}

@@ -155,6 +155,22 @@ pub struct Spec {
     pub max_steps: Option<usize>,
     /// `final:<state>`, `min:<state|output>`, `max:<state|output>`, `integral:<state|output>`.
     pub metrics: Vec<String>,
+    /// Which runs also keep their full trajectory (written as CSV by `--trajectories DIR`).
+    #[serde(default)]
+    pub trajectories: Option<TrajectorySubset>,
+}
+
+/// A subset of runs whose full trajectories are kept: the listed run indices and every `every`-th
+/// run (run 0, `every`, `2·every`, …).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySubset {
+    /// Run indices to keep.
+    #[serde(default)]
+    pub runs: Vec<usize>,
+    /// Keep every `every`-th run.
+    #[serde(default)]
+    pub every: Option<usize>,
 }
 
 impl Spec {
@@ -359,6 +375,7 @@ pub struct Plan {
     metrics: Vec<Metric>,
     base: Scenario,
     options: SimOptions,
+    keep: Option<TrajectorySubset>,
 }
 
 fn known(names: &[String]) -> String {
@@ -447,7 +464,19 @@ impl Plan {
                 ));
             }
         }
+        if let Some(keep) = &spec.trajectories {
+            if keep.every == Some(0) {
+                return Err(invalid("trajectories.every", "must be at least 1"));
+            }
+            if let Some(&i) = keep.runs.iter().find(|&&i| i >= points.len()) {
+                return Err(invalid(
+                    "trajectories.runs",
+                    format!("run {i} does not exist ({} runs)", points.len()),
+                ));
+            }
+        }
         Ok(Plan {
+            keep: spec.trajectories.clone(),
             parameter_names: spec.parameters.iter().map(|r| r.name.clone()).collect(),
             metric_names: spec.metrics.clone(),
             points,
@@ -461,6 +490,18 @@ impl Plan {
             },
             options,
         })
+    }
+
+    /// Whether run `i` keeps its full trajectory.
+    pub fn keeps_trajectory(&self, i: usize) -> bool {
+        self.keep
+            .as_ref()
+            .is_some_and(|k| k.runs.contains(&i) || k.every.is_some_and(|e| i.is_multiple_of(e)))
+    }
+
+    /// Whether any run keeps its trajectory.
+    pub fn keeps_trajectories(&self) -> bool {
+        self.keep.is_some()
     }
 
     /// The scenario of run `i` (parameter values and schedule set, initial state the model's).
@@ -633,6 +674,9 @@ pub struct Row {
     pub metrics: Vec<f64>,
     /// Right-hand side evaluations, accepted and rejected steps.
     pub stats: [usize; 3],
+    /// The full trajectory, for runs the spec's `trajectories` selects (timing zeroed, so rows
+    /// compare equal across machines and thread counts); partial for a failed run.
+    pub trajectory: Option<Box<Trajectory>>,
 }
 
 /// Runs `runs` (indices into `plan.points`) on `threads` threads, sharing `compiled`; `model`
@@ -675,7 +719,7 @@ pub fn run_sweep_until(
     let needs_outputs = plan.metrics.iter().any(|m| {
         let (Metric::Final(s) | Metric::Min(s) | Metric::Max(s) | Metric::Integral(s)) = m;
         matches!(s, Source::Output(_))
-    });
+    }) || plan.keeps_trajectories();
     let rows = pool.install(|| {
         runs.par_iter()
             .zip(scenarios.par_iter())
@@ -707,7 +751,9 @@ pub fn run_sweep_until(
                         params: plan.points[i].clone(),
                         metrics: Vec::new(),
                         stats: [0; 3],
+                        trajectory: None,
                     };
+                    let keep = plan.keeps_trajectory(i);
                     if row.failure.is_none() {
                         let result = sc
                             .input_schedule
@@ -722,10 +768,22 @@ pub fn run_sweep_until(
                                 row.metrics =
                                     plan.metrics.iter().map(|&m| metric(&traj, m)).collect();
                                 row.stats = stats(&traj);
+                                if keep {
+                                    row.trajectory = Some(Box::new(Trajectory {
+                                        timing: Default::default(),
+                                        ..traj
+                                    }));
+                                }
                             }
                             Err(Error::Integration { message, partial }) => {
                                 row.stats = stats(&partial);
                                 row.failure = Some(format!("integration failed: {message}"));
+                                if keep {
+                                    row.trajectory = Some(Box::new(Trajectory {
+                                        timing: Default::default(),
+                                        ..*partial
+                                    }));
+                                }
                             }
                             Err(e) => row.failure = Some(e.to_string()),
                         }
