@@ -6,6 +6,7 @@
 //! (parameters, k; everything depending only on `p` is hoisted into the kernel's prelude), and for
 //! the Jacobian kernel `v` (a direction, n).
 
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, OpCounts};
@@ -38,6 +39,8 @@ pub struct CompiledModel {
     pub rhs: Kernel,
     /// How to read the rhs kernel's pivot magnitudes.
     pub rhs_checks: RhsChecks,
+    /// The rhs kernel with its two-lane variant, compiled on first use by [`Self::rhs_x2`].
+    rhs_x2: OnceLock<Result<Kernel, sinew_jit::JitError>>,
     /// `t, x, r, p → outputs`.
     pub outputs: Kernel,
     /// `t, x, r, p, v → ∂(F − M v)/∂x` (n·n, row-major): with `v = ẋ`, `M⁻¹` times it is the
@@ -84,16 +87,23 @@ impl RhsChecks {
     /// nonzero and finite, every block pivot above `b·ε·s`. False sends the caller to the numeric
     /// solver, which names the singular row.
     pub fn pass(&self, values: &[f64]) -> bool {
-        let (direct, rest) = values.split_at(self.direct);
-        if !direct.iter().all(|&p| p > 0.0 && p.is_finite()) {
+        self.pass_with(|i| values[i])
+    }
+
+    /// [`RhsChecks::pass`] reading check `i` as `value(i)` (one lane of a two-lane output).
+    pub fn pass_with(&self, value: impl Fn(usize) -> f64) -> bool {
+        if !(0..self.direct).all(|i| {
+            let p = value(i);
+            p > 0.0 && p.is_finite()
+        }) {
             return false;
         }
         if self.block == 0 {
             return true;
         }
-        let scale = rest[self.block];
+        let scale = value(self.direct + self.block);
         let tiny = scale * f64::EPSILON * self.block as f64;
-        scale.is_finite() && rest[..self.block].iter().all(|&p| p > tiny)
+        scale.is_finite() && (self.direct..self.direct + self.block).all(|i| value(i) > tiny)
     }
 }
 
@@ -250,6 +260,7 @@ impl CompiledModel {
             mass_forcing,
             rhs,
             rhs_checks,
+            rhs_x2: OnceLock::new(),
             outputs,
             jacobian,
             mass_solver,
@@ -311,6 +322,19 @@ impl CompiledModel {
             })?;
         }
         Ok(x)
+    }
+
+    /// The rhs kernel compiled with its two-lane (`f64x2`) variant, for paired simulation
+    /// ([`crate::PairSimulator`]); compiled once, on first call, from any thread.
+    pub fn rhs_x2(&self) -> Result<&Kernel, Error> {
+        let options = CompileOptions {
+            x2: true,
+            ..CompileOptions::default()
+        };
+        self.rhs_x2
+            .get_or_init(|| Kernel::from_ir(self.rhs.ir().clone(), &options))
+            .as_ref()
+            .map_err(|e| Error::Jit(e.clone()))
     }
 
     /// Number of states.

@@ -198,13 +198,13 @@ impl System for ModelSystem<'_> {
 }
 
 /// The values a scenario resolves to against a model's defaults.
-struct Resolved {
-    t0: f64,
-    t1: f64,
-    x0: Vec<f64>,
-    p: Vec<f64>,
-    schedule: InputSchedule,
-    t_eval: Option<Vec<f64>>,
+pub(crate) struct Resolved {
+    pub(crate) t0: f64,
+    pub(crate) t1: f64,
+    pub(crate) x0: Vec<f64>,
+    pub(crate) p: Vec<f64>,
+    pub(crate) schedule: InputSchedule,
+    pub(crate) t_eval: Option<Vec<f64>>,
 }
 
 fn check_vec(what: &str, v: &[f64], n: usize) -> Result<(), Error> {
@@ -218,7 +218,7 @@ fn check_vec(what: &str, v: &[f64], n: usize) -> Result<(), Error> {
     Ok(())
 }
 
-fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
+pub(crate) fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
     let [t0, t1] = sc
         .t_span
         .ok_or_else(|| Error::Scenario("no t_span (give one in the scenario or --t-end)".into()))?;
@@ -379,7 +379,7 @@ fn stops_within(s: &InputSchedule, t0: f64, t1: f64) -> Vec<f64> {
 }
 
 /// Every named output at every sample.
-fn eval_outputs(
+pub(crate) fn eval_outputs(
     model: &CompiledModel,
     ev: &mut Evaluator,
     p: &[f64],

@@ -1,0 +1,214 @@
+//! Two runs of one model integrated together, each right-hand side one call of the two-lane
+//! (`f64x2`) rhs kernel: the sweep path that fills both halves of a SIMD register.
+//!
+//! The pair is one system of dimension `2n`, `[x_a; x_b]`, so the explicit integrators run it
+//! unchanged: both runs take the same steps. The step-size control uses the RMS norm over all `2n`
+//! components; with the tolerances divided by `√2` a step accepted for the pair satisfies each run's
+//! own tolerance (`‖e‖²_pair = (‖e_a‖² + ‖e_b‖²)` in the scaled norm), so each run is at least as
+//! accurate as it would be alone, at the price of the smaller of the two step sequences. The two
+//! runs' input schedules switch at their own breaks (the union of the breaks is the pair's stop
+//! times). If the paired integration fails, both runs are redone alone, so a failing run never
+//! takes its partner down and the failure report is the single run's.
+
+use sinew_jit::EvaluatorX2;
+use sinew_ode::{Options, Solver, System};
+
+use crate::compile::CompiledModel;
+use crate::error::Error;
+use crate::import::{InputSchedule, Scenario};
+use crate::simulate::{ModelSystem, Resolved, SimOptions, Simulator, eval_outputs, resolve};
+use crate::trajectory::Trajectory;
+
+/// The `2n`-dimensional system of two runs.
+struct PairSystem<'a> {
+    model: &'a CompiledModel,
+    ev: EvaluatorX2,
+    schedules: [InputSchedule; 2],
+    /// Scalar systems for a lane whose in-kernel solve fails its pivot checks.
+    fallback: [ModelSystem<'a>; 2],
+}
+
+impl<'a> PairSystem<'a> {
+    fn new(model: &'a CompiledModel) -> Result<PairSystem<'a>, Error> {
+        let ev = model.rhs_x2()?.evaluator_x2()?;
+        let zero = || InputSchedule::constant(vec![0.0; model.n_inputs()]);
+        Ok(PairSystem {
+            model,
+            ev,
+            schedules: [zero(), zero()],
+            fallback: [
+                ModelSystem::new(model, &model.parameter_values, zero()),
+                ModelSystem::new(model, &model.parameter_values, zero()),
+            ],
+        })
+    }
+
+    fn reset(&mut self, runs: [&Resolved; 2]) {
+        for (lane, rs) in runs.into_iter().enumerate() {
+            let p = &rs.p;
+            if self.ev.input(3).iter().zip(p).any(|(v, &q)| v[lane] != q) {
+                for (v, &q) in self.ev.input_mut(3).iter_mut().zip(p) {
+                    v[lane] = q;
+                }
+            }
+            self.schedules[lane] = rs.schedule.clone();
+            self.set_inputs(lane, f64::NEG_INFINITY);
+            self.fallback[lane].reset(p, rs.schedule.clone());
+        }
+    }
+
+    fn set_inputs(&mut self, lane: usize, t: f64) {
+        let r = self.schedules[lane].value_at(t);
+        for (v, &x) in self.ev.input_mut(2).iter_mut().zip(r) {
+            v[lane] = x;
+        }
+    }
+}
+
+impl System for PairSystem<'_> {
+    fn dim(&self) -> usize {
+        2 * self.model.n_states()
+    }
+
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let n = self.model.n_states();
+        self.ev.input_mut(0)[0] = [t, t];
+        for (i, v) in self.ev.input_mut(1).iter_mut().enumerate() {
+            *v = [x[i], x[n + i]];
+        }
+        self.ev.run();
+        let checks = self.model.rhs_checks;
+        for lane in 0..2 {
+            let ok = checks.is_empty() || {
+                let c = self.ev.output(1);
+                checks.pass_with(|i| c[i][lane])
+            };
+            let out = &mut dx[lane * n..(lane + 1) * n];
+            if ok {
+                for (d, v) in out.iter_mut().zip(self.ev.output(0)) {
+                    *d = v[lane];
+                }
+            } else {
+                self.fallback[lane].rhs(t, &x[lane * n..(lane + 1) * n], out);
+            }
+        }
+    }
+
+    fn enter_segment(&mut self, index: usize, t: f64) {
+        for lane in 0..2 {
+            self.set_inputs(lane, t);
+            self.fallback[lane].enter_segment(index, t);
+        }
+    }
+}
+
+/// A reusable workspace for simulating runs of one model two at a time on one thread (explicit
+/// methods only). Keep one per thread; [`PairSimulator::simulate`] falls back to single runs
+/// wherever pairing does not apply.
+pub struct PairSimulator<'a> {
+    model: &'a CompiledModel,
+    sys: PairSystem<'a>,
+    solver: Solver,
+    single: Simulator<'a>,
+    outputs: sinew_jit::Evaluator,
+    with_outputs: bool,
+}
+
+impl<'a> PairSimulator<'a> {
+    /// A workspace for `model` (compiles the two-lane rhs kernel on first use, once per model).
+    pub fn new(model: &'a CompiledModel) -> Result<PairSimulator<'a>, Error> {
+        Ok(PairSimulator {
+            model,
+            sys: PairSystem::new(model)?,
+            solver: Solver::new(2 * model.n_states()),
+            single: Simulator::new(model),
+            outputs: model.outputs.evaluator(),
+            with_outputs: true,
+        })
+    }
+
+    /// Whether trajectories carry the named outputs (default true).
+    pub fn with_outputs(mut self, on: bool) -> PairSimulator<'a> {
+        self.with_outputs = on;
+        self.single = Simulator::new(self.model).with_outputs(on);
+        self
+    }
+
+    /// Simulates two scenarios together (both must have the same `t_span` and `t_eval`, and the
+    /// method must be explicit); otherwise, or if the paired integration fails, each alone.
+    pub fn simulate(
+        &mut self,
+        scenarios: [&Scenario; 2],
+        opts: &SimOptions,
+    ) -> [Result<Trajectory, Error>; 2] {
+        let model = self.model;
+        let resolved = scenarios.map(|sc| resolve(model, sc));
+        let pairable = match &resolved {
+            [Ok(a), Ok(b)] => {
+                !opts.method.is_implicit() && a.t0 == b.t0 && a.t1 == b.t1 && a.t_eval == b.t_eval
+            }
+            _ => false,
+        };
+        if pairable && let [Ok(a), Ok(b)] = &resolved {
+            if let Some(pair) = self.paired([a, b], opts) {
+                return pair.map(Ok);
+            }
+        }
+        scenarios.map(|sc| self.single.simulate(sc, opts))
+    }
+
+    /// The paired integration, or `None` if it failed.
+    fn paired(&mut self, rs: [&Resolved; 2], opts: &SimOptions) -> Option<[Trajectory; 2]> {
+        let model = self.model;
+        let n = model.n_states();
+        self.sys.reset(rs);
+        let (t0, t1) = (rs[0].t0, rs[0].t1);
+        let mut stops: Vec<f64> = rs
+            .iter()
+            .flat_map(|r| r.schedule.breaks.iter().copied())
+            .filter(|&b| b > t0 && b < t1)
+            .collect();
+        stops.sort_by(f64::total_cmp);
+        stops.dedup();
+        let x0: Vec<f64> = rs[0].x0.iter().chain(&rs[1].x0).copied().collect();
+        let shrink = std::f64::consts::FRAC_1_SQRT_2;
+        let mut options = Options::new(opts.method)
+            .rtol(opts.rtol * shrink)
+            .atol(opts.atol * shrink)
+            .max_steps(opts.max_steps)
+            .tstops(stops);
+        options = match &rs[0].t_eval {
+            Some(te) => options.t_eval(te.clone()),
+            None => options.every_step(true),
+        };
+        let solution = self
+            .solver
+            .solve(&mut self.sys, t0, t1, &x0, &options)
+            .ok()?;
+        let mut out = [0, 1].map(|lane| Trajectory {
+            state_names: model.state_names.clone(),
+            t: solution.t.clone(),
+            x: solution
+                .states()
+                .map(|s| s[lane * n..(lane + 1) * n].to_vec())
+                .collect(),
+            outputs: Vec::new(),
+            stats: solution.stats,
+            failure: None,
+            timing: Default::default(),
+        });
+        if self.with_outputs {
+            for (traj, r) in out.iter_mut().zip(rs) {
+                traj.outputs = eval_outputs(
+                    model,
+                    &mut self.outputs,
+                    &r.p,
+                    &r.schedule,
+                    &traj.t,
+                    &traj.x,
+                );
+            }
+        }
+        Some(out)
+    }
+}

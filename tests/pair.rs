@@ -1,0 +1,118 @@
+//! Two runs integrated together on the two-lane rhs kernel ([`PairSimulator`]) against the
+//! SymPy/SciPy reference trajectories and against single runs.
+
+use sinew::import::{Checks, load_checks, load_model};
+use sinew::ode::Method;
+use sinew::{CompiledModel, PairSimulator, SimOptions, simulate};
+
+fn setup() -> (Checks, CompiledModel) {
+    let model = load_model("tests/data/arm_lever.json").expect("model");
+    let checks = load_checks("tests/data/arm_lever_checks.json").expect("checks");
+    (checks, CompiledModel::new(&model).expect("compile"))
+}
+
+fn max_err(x: &[Vec<f64>], reference: &[Vec<f64>]) -> f64 {
+    assert_eq!(x.len(), reference.len());
+    x.iter()
+        .zip(reference)
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(p, q)| (p - q).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// `rest` and `biceps_pulse` paired (different input schedules: the pulse lane switches at 0.5 s
+/// and 1.5 s, the rest lane never) at rtol 1e-10 stay within 1e-7 of the reference, as single runs
+/// do (tests/simulate_arm_lever.rs); at the default tolerances each lane is within 1e-5 (single
+/// runs measure 1.0e-6 there, and pairing only tightens each lane's tolerance).
+#[test]
+fn paired_runs_match_the_reference() {
+    let (checks, compiled) = setup();
+    let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
+    let [rest, pulse] = [&checks.scenarios[0], &checks.scenarios[1]];
+    for (opts, bound) in [
+        (
+            SimOptions {
+                rtol: 1e-10,
+                atol: 1e-12,
+                ..SimOptions::default()
+            },
+            1e-7,
+        ),
+        (SimOptions::default(), 1e-5),
+    ] {
+        let [a, b] = pair.simulate([rest, pulse], &opts);
+        let (a, b) = (a.expect("rest"), b.expect("pulse"));
+        assert_eq!(a.t, b.t, "one step sequence");
+        let ea = max_err(&a.x, rest.x.as_ref().unwrap());
+        let eb = max_err(&b.x, pulse.x.as_ref().unwrap());
+        assert!(
+            ea <= bound && eb <= bound,
+            "rtol {}: errors {ea:e}, {eb:e}",
+            opts.rtol
+        );
+        assert_eq!(a.outputs.len(), compiled.output_names.len());
+    }
+}
+
+/// The same run in both lanes: both lanes agree exactly (the two-lane kernel computes each lane
+/// independently) and match a single run within the tolerance (the pair's step sequence is
+/// tightened by √2, so the two differ by the integration error, ~1e-6 at the defaults).
+#[test]
+fn identical_lanes_agree_and_match_a_single_run() {
+    let (checks, compiled) = setup();
+    let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
+    let pulse = &checks.scenarios[1];
+    let opts = SimOptions::default();
+    let [a, b] = pair.simulate([pulse, pulse], &opts);
+    let (a, b) = (a.unwrap(), b.unwrap());
+    assert_eq!(a.x, b.x);
+    let single = simulate(&compiled, pulse, &opts).unwrap();
+    let d = max_err(&a.x, &single.x);
+    assert!(d <= 1e-5, "pair vs single {d:e}");
+}
+
+/// Implicit methods are not paired: each run goes alone, bit-identical to `simulate`.
+#[test]
+fn implicit_methods_fall_back_to_single_runs() {
+    let (checks, compiled) = setup();
+    let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
+    let opts = SimOptions {
+        method: Method::Radau5,
+        ..SimOptions::default()
+    };
+    let [rest, pulse] = [&checks.scenarios[0], &checks.scenarios[1]];
+    let [a, b] = pair.simulate([rest, pulse], &opts);
+    assert_eq!(a.unwrap().x, simulate(&compiled, rest, &opts).unwrap().x);
+    assert_eq!(b.unwrap().x, simulate(&compiled, pulse, &opts).unwrap().x);
+}
+
+/// A run that fails does not take its partner down: with a 1e9 N·m/rad lever spring the explicit
+/// method needs far more than 2,000 steps, so the pair fails and both runs are redone alone; the
+/// normal run then succeeds exactly as a single run and the stiff one reports its own failure.
+#[test]
+fn a_failing_run_does_not_take_its_partner_down() {
+    let (checks, compiled) = setup();
+    let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
+    let k = compiled
+        .parameter_names
+        .iter()
+        .position(|n| n == "k")
+        .unwrap();
+    let good = checks.scenarios[1].clone();
+    let mut stiff = good.clone();
+    let mut p = stiff.parameter_values.clone().unwrap();
+    p[k] = 1e9;
+    stiff.parameter_values = Some(p);
+    let opts = SimOptions {
+        max_steps: 2_000,
+        ..SimOptions::default()
+    };
+    let [a, b] = pair.simulate([&good, &stiff], &opts);
+    assert_eq!(a.unwrap().x, simulate(&compiled, &good, &opts).unwrap().x);
+    match b {
+        Err(sinew::Error::Integration { partial, .. }) => assert!(!partial.t.is_empty()),
+        other => panic!(
+            "expected an integration failure, got {:?}",
+            other.map(|t| t.t.len())
+        ),
+    }
+}
