@@ -149,10 +149,11 @@ impl<'a> PairSimulator<'a> {
             }
             _ => false,
         };
-        if pairable && let [Ok(a), Ok(b)] = &resolved {
-            if let Some(pair) = self.paired([a, b], opts) {
-                return pair.map(Ok);
-            }
+        if pairable
+            && let [Ok(a), Ok(b)] = &resolved
+            && let Some(pair) = self.paired([a, b], opts)
+        {
+            return pair.map(Ok);
         }
         scenarios.map(|sc| self.single.simulate(sc, opts))
     }
