@@ -47,6 +47,13 @@
 //!
 //! CSV columns: `run,status,message,<swept names>,<metrics>,nfev,naccept,nreject`.
 //!
+//! `"lanes": 2` integrates consecutive runs of the run list in pairs on the two-lane (`f64x2`) rhs
+//! kernel (`sinew::PairSimulator`, explicit methods only): the two runs share one step sequence,
+//! with the tolerances divided by √2 so that each run meets its own; the last run of an odd list
+//! goes alone, and a pair whose integration fails is redone run by run. Rows still do not depend
+//! on the thread count, but a run's step sequence (not its accuracy) depends on its partner, so a
+//! sharded two-lane sweep pairs differently from an unsharded one.
+//!
 //! Full trajectories for a subset of runs: `"trajectories": {"runs": [0, 17], "every": 100}` in
 //! the spec keeps runs 0 and 17 and every 100th run, written as `DIR/run_<i>.csv` (states and
 //! outputs at the samples) with `--trajectories DIR`.

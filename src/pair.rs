@@ -158,6 +158,15 @@ impl<'a> PairSimulator<'a> {
         scenarios.map(|sc| self.single.simulate(sc, opts))
     }
 
+    /// Simulates one scenario alone (the odd run of a sweep, or a partner that could not start).
+    pub fn simulate_one(
+        &mut self,
+        scenario: &Scenario,
+        opts: &SimOptions,
+    ) -> Result<Trajectory, Error> {
+        self.single.simulate(scenario, opts)
+    }
+
     /// The paired integration, or `None` if it failed.
     fn paired(&mut self, rs: [&Resolved; 2], opts: &SimOptions) -> Option<[Trajectory; 2]> {
         let model = self.model;

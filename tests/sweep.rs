@@ -366,3 +366,47 @@ fn selected_runs_keep_their_trajectories() {
         "{err}"
     );
 }
+
+/// `lanes: 2` integrates consecutive runs in pairs on the two-lane kernel: every run still matches
+/// the analytic solution (rtol 1e-10: the single-lane bound of 1e-7 above), an odd run count leaves
+/// the last run alone, the rows do not depend on the thread count, and an implicit method is
+/// refused with a named field.
+#[test]
+fn two_lane_sweeps_match_the_analytic_solution() {
+    let (model, compiled) = oscillator();
+    let mut v = json!({
+        "parameters": [{"name": "k", "low": 1, "high": 10}, {"name": "c", "low": 0.1, "high": 1}],
+        "design": {"kind": "latin_hypercube", "n": 7, "seed": 3},
+        "t_span": [0, 10], "n_samples": 11,
+        "rtol": 1e-10, "atol": 1e-12,
+        "metrics": ["final:q", "final:u"],
+        "lanes": 2
+    });
+    let plan = Plan::new(&spec(v.clone()), &compiled).unwrap();
+    let all: Vec<usize> = (0..plan.points.len()).collect();
+    let rows = sweep(&model, &compiled, &plan, &all, 2);
+    assert_eq!(rows.len(), 7);
+    for r in &rows {
+        assert!(r.failure.is_none(), "run {}: {:?}", r.run, r.failure);
+        let (q, u) = analytic(r.params[0], r.params[1], 10.0);
+        assert!(
+            (r.metrics[0] - q).abs() < 1e-7,
+            "run {}: q {} vs {q}",
+            r.run,
+            r.metrics[0]
+        );
+        assert!(
+            (r.metrics[1] - u).abs() < 1e-7,
+            "run {}: u {} vs {u}",
+            r.run,
+            r.metrics[1]
+        );
+    }
+    // Paired runs share one step sequence.
+    assert_eq!(rows[0].stats[1], rows[1].stats[1]);
+    let one = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 1));
+    assert_eq!(one, core::to_csv(&plan, &rows));
+    v["method"] = json!("radau5");
+    let err = Plan::new(&spec(v), &compiled).unwrap_err().to_string();
+    assert!(err.contains("lanes"), "{err}");
+}

@@ -11,7 +11,9 @@ use rayon::prelude::*;
 use serde::Deserialize;
 use sinew::import::{InputSchedule, Scenario};
 use sinew::ode::Method;
-use sinew::{CompiledModel, Error, InitOptions, OdeModel, SimOptions, Simulator, Trajectory};
+use sinew::{
+    CompiledModel, Error, InitOptions, OdeModel, PairSimulator, SimOptions, Simulator, Trajectory,
+};
 
 /// Everything that can be wrong with a spec, a command line or a shard file.
 #[derive(Debug, thiserror::Error)]
@@ -158,6 +160,10 @@ pub struct Spec {
     /// Which runs also keep their full trajectory (written as CSV by `--trajectories DIR`).
     #[serde(default)]
     pub trajectories: Option<TrajectorySubset>,
+    /// `1` (default): one run per integration; `2`: consecutive runs integrated in pairs on the
+    /// two-lane (`f64x2`) kernel (explicit methods only; see `sinew::PairSimulator`).
+    #[serde(default)]
+    pub lanes: Option<usize>,
 }
 
 /// A subset of runs whose full trajectories are kept: the listed run indices and every `every`-th
@@ -376,6 +382,7 @@ pub struct Plan {
     base: Scenario,
     options: SimOptions,
     keep: Option<TrajectorySubset>,
+    lanes: usize,
 }
 
 fn known(names: &[String]) -> String {
@@ -475,8 +482,19 @@ impl Plan {
                 ));
             }
         }
+        let lanes = spec.lanes.unwrap_or(1);
+        if lanes != 1 && lanes != 2 {
+            return Err(invalid("lanes", format!("must be 1 or 2, got {lanes}")));
+        }
+        if lanes == 2 && method.is_implicit() {
+            return Err(invalid(
+                "lanes",
+                "2 lanes need an explicit method (dopri5 or dop853)",
+            ));
+        }
         Ok(Plan {
             keep: spec.trajectories.clone(),
+            lanes,
             parameter_names: spec.parameters.iter().map(|r| r.name.clone()).collect(),
             metric_names: spec.metrics.clone(),
             points,
@@ -720,84 +738,132 @@ pub fn run_sweep_until(
         let (Metric::Final(s) | Metric::Min(s) | Metric::Max(s) | Metric::Integral(s)) = m;
         matches!(s, Source::Output(_))
     }) || plan.keeps_trajectories();
-    let rows = pool.install(|| {
-        runs.par_iter()
-            .zip(scenarios.par_iter())
-            .map_init(
-                || Simulator::new(compiled).with_outputs(needs_outputs),
-                |sim, (&i, sc)| {
-                    if stop.load(Ordering::Relaxed) {
-                        return None;
-                    }
-                    let mut sc = Cow::Borrowed(sc);
-                    let mut fail = None;
-                    if constrained {
-                        let p = sc
-                            .parameter_values
-                            .as_deref()
-                            .unwrap_or(&compiled.parameter_values);
-                        match compiled.consistent_state(
-                            &compiled.initial_state,
-                            p,
-                            InitOptions::default(),
-                        ) {
-                            Ok(x0) => sc.to_mut().initial_state = Some(x0),
-                            Err(e) => fail = Some(format!("initial state: {e}")),
+    let prepare = |sc| prepare(compiled, constrained, sc);
+    let rows: Vec<Option<Row>> = if plan.lanes == 2 {
+        // Make the two-lane kernel before the workers need it, so a compile error is reported once.
+        compiled
+            .rhs_x2()
+            .map_err(|e| invalid("lanes", e.to_string()))?;
+        pool.install(|| {
+            runs.par_chunks(2)
+                .zip(scenarios.par_chunks(2))
+                .map_init(
+                    || {
+                        PairSimulator::new(compiled)
+                            .expect("the two-lane kernel was compiled above")
+                            .with_outputs(needs_outputs)
+                    },
+                    |sim, (is, scs)| {
+                        if stop.load(Ordering::Relaxed) {
+                            return vec![None; is.len()];
                         }
-                    }
-                    let mut row = Row {
-                        run: i,
-                        failure: fail,
-                        params: plan.points[i].clone(),
-                        metrics: Vec::new(),
-                        stats: [0; 3],
-                        trajectory: None,
-                    };
-                    let keep = plan.keeps_trajectory(i);
-                    if row.failure.is_none() {
-                        let result = sc
-                            .input_schedule
-                            .as_ref()
-                            .map_or(Ok(()), |s| {
-                                s.validate(compiled.n_inputs(), "input_schedule")
+                        let ready: Vec<_> = scs.iter().map(prepare).collect();
+                        let results: Vec<Result<Result<Trajectory, Error>, String>> =
+                            match ready.as_slice() {
+                                [Ok(a), Ok(b)] => {
+                                    sim.simulate([a, b], &opts).map(Ok).into_iter().collect()
+                                }
+                                _ => ready
+                                    .into_iter()
+                                    .map(|r| r.map(|sc| sim.simulate_one(&sc, &opts)))
+                                    .collect(),
+                            };
+                        is.iter()
+                            .zip(results)
+                            .map(|(&i, r)| {
+                                tick();
+                                Some(finish(plan, i, r))
                             })
-                            .map_err(Error::from)
-                            .and_then(|()| sim.simulate(&sc, &opts));
-                        match result {
-                            Ok(traj) => {
-                                row.metrics =
-                                    plan.metrics.iter().map(|&m| metric(&traj, m)).collect();
-                                row.stats = stats(&traj);
-                                if keep {
-                                    row.trajectory = Some(Box::new(Trajectory {
-                                        timing: Default::default(),
-                                        ..traj
-                                    }));
-                                }
-                            }
-                            Err(Error::Integration { message, partial }) => {
-                                row.stats = stats(&partial);
-                                row.failure = Some(format!("integration failed: {message}"));
-                                if keep {
-                                    row.trajectory = Some(Box::new(Trajectory {
-                                        timing: Default::default(),
-                                        ..*partial
-                                    }));
-                                }
-                            }
-                            Err(e) => row.failure = Some(e.to_string()),
+                            .collect()
+                    },
+                )
+                .flatten()
+                .collect()
+        })
+    } else {
+        pool.install(|| {
+            runs.par_iter()
+                .zip(scenarios.par_iter())
+                .map_init(
+                    || Simulator::new(compiled).with_outputs(needs_outputs),
+                    |sim, (&i, sc)| {
+                        if stop.load(Ordering::Relaxed) {
+                            return None;
                         }
-                    }
-                    if let Some(m) = &mut row.failure {
-                        *m = m.replace(['\n', '\r'], " ");
-                    }
-                    tick();
-                    Some(row)
-                },
-            )
-            .collect::<Vec<Option<Row>>>()
-    });
+                        let result = prepare(sc).map(|sc| sim.simulate(&sc, &opts));
+                        tick();
+                        Some(finish(plan, i, result))
+                    },
+                )
+                .collect()
+        })
+    };
     Ok(rows.into_iter().flatten().collect())
+}
+
+/// A run made ready: its scenario with a consistent initial state (constrained models) and a
+/// checked schedule, or why it cannot start.
+fn prepare<'s>(
+    compiled: &CompiledModel,
+    constrained: bool,
+    sc: &'s Scenario,
+) -> Result<Cow<'s, Scenario>, String> {
+    let mut sc = Cow::Borrowed(sc);
+    if constrained {
+        let p = sc
+            .parameter_values
+            .as_deref()
+            .unwrap_or(&compiled.parameter_values);
+        let x0 = compiled
+            .consistent_state(&compiled.initial_state, p, InitOptions::default())
+            .map_err(|e| format!("initial state: {e}"))?;
+        sc.to_mut().initial_state = Some(x0);
+    }
+    if let Some(s) = &sc.input_schedule {
+        s.validate(compiled.n_inputs(), "input_schedule")
+            .map_err(|e| Error::from(e).to_string())?;
+    }
+    Ok(sc)
+}
+
+/// The row of run `i` from its outcome: not started (`Err(message)`), or simulated.
+fn finish(plan: &Plan, i: usize, outcome: Result<Result<Trajectory, Error>, String>) -> Row {
+    let mut row = Row {
+        run: i,
+        failure: None,
+        params: plan.points[i].clone(),
+        metrics: Vec::new(),
+        stats: [0; 3],
+        trajectory: None,
+    };
+    let keep = |t: Trajectory| {
+        Some(Box::new(Trajectory {
+            timing: Default::default(),
+            ..t
+        }))
+    };
+    match outcome {
+        Err(message) => row.failure = Some(message),
+        Ok(Ok(traj)) => {
+            row.metrics = plan.metrics.iter().map(|&m| metric(&traj, m)).collect();
+            row.stats = stats(&traj);
+            if plan.keeps_trajectory(i) {
+                row.trajectory = keep(traj);
+            }
+        }
+        Ok(Err(Error::Integration { message, partial })) => {
+            row.stats = stats(&partial);
+            row.failure = Some(format!("integration failed: {message}"));
+            if plan.keeps_trajectory(i) {
+                row.trajectory = keep(*partial);
+            }
+        }
+        Ok(Err(e)) => row.failure = Some(e.to_string()),
+    }
+    if let Some(m) = &mut row.failure {
+        *m = m.replace(['\n', '\r'], " ");
+    }
+    row
 }
 
 fn stats(t: &Trajectory) -> [usize; 3] {
