@@ -2,7 +2,7 @@
 //!
 //! Symbolic musculoskeletal and multibody models compiled to native code and simulated fast. This
 //! facade joins the layers: a model (imported from SymPy with [`import`], or built natively) is
-//! lowered to kernels by [`jit`] ([`CompiledModel`]) and integrated by [`ode`] ([`simulate`]).
+//! lowered to kernels by [`jit`] ([`CompiledModel`]) and integrated by [`ode`] ([`simulate()`]).
 //!
 //! ```no_run
 //! let model = sinew::import::load_model("tests/data/arm_lever.json")?;
@@ -12,6 +12,14 @@
 //! println!("{} samples, final state {:?}", traj.t.len(), traj.x.last());
 //! # Ok::<(), sinew::Error>(())
 //! ```
+//!
+//! The hot path is one kernel call per right-hand side: the rhs kernel computes `ẋ = M⁻¹F` with the
+//! solve unrolled inside it (see [`RhsChecks`] for how a near-singular `M` falls back to the
+//! numeric solver, which names the row). For many runs of one model, keep a [`Simulator`] per thread
+//! (workspaces allocated once), or a [`PairSimulator`] to integrate runs two at a time on the
+//! two-lane `f64x2` kernel; [`CompiledModel::consistent_state`] makes initial states consistent with
+//! the constraints on compiled kernels, from any thread. `examples/sweep.rs` builds parameter sweeps
+//! on these.
 #![forbid(unsafe_code)]
 
 pub mod compile;
