@@ -28,6 +28,21 @@ fn compile(c: &mut Criterion) {
             })
         });
     }
+    // The tutorial-mix kernel of issue #3 (target ≤ 5 ms), scalar only and with the two-lane
+    // variant (inline transcendental functions).
+    let s = common::tutorial_like(common::TUTORIAL_FILLER, 7);
+    for (label, x2) in [("scalar", false), ("scalar+x2", true)] {
+        let opts = CompileOptions {
+            x2,
+            ..CompileOptions::default()
+        };
+        g.bench_with_input(BenchmarkId::new("tutorial_like", label), &s, |b, s| {
+            b.iter(|| {
+                let ir = Ir::lower(&s.arena, &s.spec).unwrap();
+                Kernel::from_ir(ir, &opts).unwrap()
+            })
+        });
+    }
     g.finish();
 }
 

@@ -3,6 +3,11 @@
 //! (two argument sets per call), and, with `--features c-baseline`, the same IR emitted as C and
 //! compiled by gcc -O2 (sizes 1k and 10k; gcc needs minutes for 100k).
 //! `cargo bench -p sinew-jit --bench eval [--features c-baseline]`.
+//!
+//! `eval/tutorial_like/*` is the kernel of issue #3, with the tutorial arm model's mix (≈580
+//! arithmetic operations, 8 `exp`, 4 `sincos`, 2 `tanh`, 2 `log`, 6 `sqrt`): the scalar kernel
+//! (library calls), the scalar kernel with `inline_math`, and the two-lane kernel evaluating two
+//! argument sets per call. Throughput ratio = 2 × scalar time / two-lane time (target ≥ 1.6).
 #![allow(missing_docs)] // `criterion_group!` generates an undocumented `pub fn`
 
 #[path = "../tests/common/mod.rs"]
@@ -50,6 +55,50 @@ fn tiny(c: &mut Criterion) {
         })
     });
     grp.finish();
+}
+
+/// The tutorial-mix kernel (issue #3): scalar vs scalar-inline vs two lanes.
+fn tutorial_like(c: &mut Criterion) {
+    let s = common::tutorial_like(common::TUTORIAL_FILLER, 7);
+    let ir = Ir::lower(&s.arena, &s.spec).unwrap();
+    eprintln!("eval/tutorial_like: {}", ir.op_counts());
+    let opts = |x2, inline_math| CompileOptions {
+        x2,
+        inline_math,
+        ..CompileOptions::default()
+    };
+    let k = Kernel::from_ir(ir.clone(), &opts(true, false)).unwrap();
+    let k_inline = Kernel::from_ir(ir, &opts(false, true)).unwrap();
+    let inputs = common::synthetic_inputs(&s, 3);
+    let mut g = c.benchmark_group("eval");
+    for (label, k) in [("scalar", &k), ("scalar_inline", &k_inline)] {
+        let mut ev = k.evaluator();
+        fill(&mut ev, &inputs);
+        ev.run();
+        assert!(ev.output(0).iter().all(|x| x.is_finite()));
+        g.bench_function(BenchmarkId::new("tutorial_like", label), |b| {
+            b.iter(|| {
+                ev.input_mut(1)[0] += 1e-12;
+                ev.run();
+                ev.output(0)[0]
+            })
+        });
+    }
+    let mut ev2 = k.evaluator_x2().unwrap();
+    let other = common::synthetic_inputs(&s, 4);
+    for (i, (x, y)) in inputs.iter().zip(&other).enumerate() {
+        ev2.set_lane(0, i, x).unwrap();
+        ev2.set_lane(1, i, y).unwrap();
+    }
+    ev2.run();
+    g.bench_function(BenchmarkId::new("tutorial_like", "x2_two_sets"), |b| {
+        b.iter(|| {
+            ev2.input_mut(1)[0][1] += 1e-12;
+            ev2.run();
+            ev2.output(0)[0][0]
+        })
+    });
+    g.finish();
 }
 
 fn eval(c: &mut Criterion) {
@@ -204,5 +253,5 @@ mod c_baseline {
     }
 }
 
-criterion_group!(benches, tiny, eval);
+criterion_group!(benches, tiny, tutorial_like, eval);
 criterion_main!(benches);

@@ -14,7 +14,7 @@
 use cranelift_codegen::Context;
 use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::{
-    AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, Type, UserFuncName, types,
+    AbiParam, BlockArg, FuncRef, InstBuilder, MemFlagsData, Signature, Type, UserFuncName, types,
 };
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
@@ -26,13 +26,32 @@ use sinew_sym::{Cmp, FxHashMap};
 use crate::error::{JitError, Result};
 use crate::ir::{F64, Function, Inst};
 use crate::math;
-use crate::op::{BinaryOp, UnaryOp};
+use crate::op::{BinaryOp, MathFn, UnaryOp};
+use crate::vmath::Vm;
 
 /// Scalar or two lanes at once.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Lanes {
     One,
     Two,
+}
+
+/// How one machine function is generated: lane count, and whether `exp`, `log`, `sin`, `cos`,
+/// `sincos` and `tanh` are emitted inline ([`crate::vmath`]) rather than called.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Mode {
+    pub(crate) lanes: Lanes,
+    pub(crate) inline_math: bool,
+    /// The ISA has a fused multiply-add (used in the inline polynomials).
+    pub(crate) fma: bool,
+}
+
+/// True for the functions [`crate::vmath`] implements inline.
+pub(crate) fn has_inline(f: MathFn) -> bool {
+    matches!(
+        f,
+        MathFn::Exp | MathFn::Log | MathFn::Sin | MathFn::Cos | MathFn::Tanh
+    )
 }
 
 pub(crate) fn codegen_err(e: impl std::fmt::Display) -> JitError {
@@ -107,7 +126,7 @@ pub(crate) fn define(
     plan: &Plan,
     c: usize,
     symbol: &str,
-    lanes: Lanes,
+    mode: Mode,
 ) -> Result<FuncId> {
     let ptr = module.target_config().pointer_type();
     let mut sig = module.make_signature();
@@ -127,7 +146,9 @@ pub(crate) fn define(
             module,
             callees: FxHashMap::default(),
             ptr,
-            lanes,
+            lanes: mode.lanes,
+            inline_math: mode.inline_math,
+            fma: mode.fma,
         };
         e.body(f, plan, c)?;
         b.finalize(module.target_config());
@@ -146,11 +167,13 @@ struct Emitter<'a, 'b, 'm> {
     callees: FxHashMap<Callee, FuncRef>,
     ptr: Type,
     lanes: Lanes,
+    inline_math: bool,
+    fma: bool,
 }
 
 type CValue = cranelift_codegen::ir::Value;
 
-impl Emitter<'_, '_, '_> {
+impl<'b> Emitter<'_, 'b, '_> {
     fn ty(&self) -> Type {
         match self.lanes {
             Lanes::One => types::F64,
@@ -225,6 +248,68 @@ impl Emitter<'_, '_, '_> {
                     .collect())
             }
         }
+    }
+
+    fn vm(&mut self) -> Vm<'_, 'b> {
+        Vm {
+            b: &mut *self.b,
+            lanes: self.lanes,
+            fma: self.fma,
+        }
+    }
+
+    /// An inline `exp`, `log`, `tanh`, `sin` or `cos` (the last two with the library fallback for
+    /// huge arguments).
+    fn inline_call(&mut self, g: MathFn, x: CValue) -> Result<CValue> {
+        Ok(match g {
+            MathFn::Exp => self.vm().exp(x),
+            MathFn::Log => self.vm().log(x),
+            MathFn::Tanh => self.vm().tanh(x),
+            MathFn::Sin | MathFn::Cos => {
+                let (s, c, big) = self.vm().sincos(x);
+                let v = if g == MathFn::Sin { s } else { c };
+                self.with_fallback(Callee::One(math::symbol(g)), x, big, &[v])?[0]
+            }
+            _ => return Err(codegen_err(format!("no inline {}", g.name()))),
+        })
+    }
+
+    /// The inline results `inline` of a function of `x`, except in lanes where `big` holds (the
+    /// argument is outside the inline code's range): there the library function `c` is called.
+    /// A branch skips the (cold) calls unless some lane needs them.
+    fn with_fallback(
+        &mut self,
+        c: Callee,
+        x: CValue,
+        big: CValue,
+        inline: &[CValue],
+    ) -> Result<Vec<CValue>> {
+        let any = self.vm().any(big);
+        let slow = self.b.create_block();
+        let merge = self.b.create_block();
+        let ty = self.ty();
+        let mut params = Vec::with_capacity(inline.len());
+        for _ in inline {
+            params.push(self.b.append_block_param(merge, ty));
+        }
+        let fast_args: Vec<BlockArg> = inline.iter().map(|&v| BlockArg::Value(v)).collect();
+        self.b.ins().brif(any, slow, &[], merge, &fast_args);
+        self.b.set_cold_block(slow);
+        self.b.switch_to_block(slow);
+        self.b.seal_block(slow);
+        let called = self.call(c, &[x])?;
+        let mut slow_args = Vec::with_capacity(inline.len());
+        for (&r, &v) in called.iter().zip(inline) {
+            let r = match self.lanes {
+                Lanes::One => r,
+                Lanes::Two => self.choose(big, r, v),
+            };
+            slow_args.push(BlockArg::Value(r));
+        }
+        self.b.ins().jump(merge, &slow_args);
+        self.b.switch_to_block(merge);
+        self.b.seal_block(merge);
+        Ok(params)
     }
 
     fn constant(&mut self, c: f64) -> CValue {
@@ -345,10 +430,18 @@ impl Emitter<'_, '_, '_> {
                         BinaryOp::Max => ins.fmax(a, c),
                     }
                 }
+                Inst::Call(g, _) if self.inline_math && has_inline(g) => {
+                    self.inline_call(g, args[0])?
+                }
                 Inst::Call(g, _) => self.call(Callee::One(math::symbol(g)), &args[..1])?[0],
                 Inst::Call2(g, ..) => self.call(Callee::Two(math::symbol2(g)), &args[..2])?[0],
                 Inst::SinCos(_) => {
-                    let r = self.call(Callee::SinCos, &args[..1])?;
+                    let r = if self.inline_math {
+                        let (s, c, big) = self.vm().sincos(args[0]);
+                        self.with_fallback(Callee::SinCos, args[0], big, &[s, c])?
+                    } else {
+                        self.call(Callee::SinCos, &args[..1])?
+                    };
                     // The sine is this value; the cosine is the `cos.of` right after.
                     self.define_value(
                         i,

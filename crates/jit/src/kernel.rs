@@ -14,7 +14,7 @@ use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{FuncId, Module, default_libcall_names};
 use sinew_sym::Arena;
 
-use crate::codegen::{Lanes, Plan, codegen_err, define, plan};
+use crate::codegen::{Lanes, Mode, Plan, codegen_err, define, plan};
 use crate::error::{JitError, Result};
 use crate::interp::check_arrays;
 use crate::ir::{ArrayDecl, Function, Ir};
@@ -47,6 +47,12 @@ pub struct CompileOptions {
     /// Functions longer than this many IR instructions are split into chunks of this size
     /// (default 4096), bounding register-allocation time for huge kernels.
     pub chunk: usize,
+    /// Emit `exp`, `log`, `sin`, `cos`, `sincos` and `tanh` inline in the *scalar* variant too, as
+    /// the two-lane variant always does (default false). Inline results are within a couple of
+    /// ulps of Rust's `f64` functions (see the crate docs), not bit-identical to the interpreter;
+    /// the default keeps the scalar kernel bit-identical to [`Ir::eval`] and measured no faster
+    /// with inline math on the tutorial-like bench kernel (see `benches/eval.rs`).
+    pub inline_math: bool,
 }
 
 impl Default for CompileOptions {
@@ -55,6 +61,7 @@ impl Default for CompileOptions {
             x2: false,
             verifier: cfg!(debug_assertions),
             chunk: DEFAULT_CHUNK,
+            inline_math: false,
         }
     }
 }
@@ -123,6 +130,14 @@ fn isa(verifier: bool) -> Result<OwnedTargetIsa> {
         .map_err(JitError::Codegen)
 }
 
+/// True if the ISA has a fused multiply-add Cranelift emits natively (x86-64 `has_fma`; other
+/// ISAs are treated as not having one, which costs speed, not accuracy).
+fn has_fma(isa: &OwnedTargetIsa) -> bool {
+    isa.isa_flags()
+        .iter()
+        .any(|f| f.name == "has_fma" && f.as_bool() == Some(true))
+}
+
 impl Kernel {
     /// Lowers `spec` (default [`LowerOptions`](crate::LowerOptions)) and compiles it (default
     /// [`CompileOptions`]).
@@ -132,7 +147,9 @@ impl Kernel {
 
     /// Compiles lowered IR.
     pub fn from_ir(ir: Ir, options: &CompileOptions) -> Result<Kernel> {
-        let mut jb = JITBuilder::with_isa(isa(options.verifier)?, default_libcall_names());
+        let isa = isa(options.verifier)?;
+        let fma = has_fma(&isa);
+        let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
         for (name, p) in math::symbols() {
             jb.symbol(name, p);
         }
@@ -150,12 +167,17 @@ impl Kernel {
         };
         let mut ids: Vec<(Vec<FuncId>, Vec<FuncId>)> = Vec::new();
         for &lanes in variants {
+            let mode = Mode {
+                lanes,
+                inline_math: lanes == Lanes::Two || options.inline_math,
+                fma,
+            };
             let suffix = if lanes == Lanes::Two { "_x2" } else { "" };
             let mut chunks = |f: &Function, p: &Plan| -> Result<Vec<FuncId>> {
                 (0..p.chunks.len())
                     .map(|c| {
                         let name = format!("{}{suffix}_c{c}", f.name);
-                        define(&mut module, &mut ctx, &mut fctx, f, p, c, &name, lanes)
+                        define(&mut module, &mut ctx, &mut fctx, f, p, c, &name, mode)
                     })
                     .collect()
             };

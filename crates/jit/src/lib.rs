@@ -48,9 +48,26 @@
 //! - [`Kernel`] is `Send + Sync` and cheap to clone; the code is freed with the last handle.
 //! - [`emit_c`] writes the same IR as C (bit-identical results with gcc `-O2 -ffp-contract=off`).
 //!
+//! ## The two-lane variant and inline math
+//! [`EvaluatorX2`] / [`Kernel::eval_x2`] run `f64x2` code: every arithmetic operation, `sqrt`,
+//! comparison and select works on both lanes at once. `exp`, `log`, `sin`, `cos`, `sincos` and
+//! `tanh` are emitted *inline* as `f64x2` Cranelift code (no call, so no spill of the live vector
+//! registers, all caller-saved in System V): fdlibm's `exp`, `log`, Cody–Waite reduction by `π/2`
+//! with the `sin`/`cos` kernels, and Cephes' `tanh`, with `fma` in the polynomials when the ISA has
+//! it. Accuracy: **within 2 ulp** of Rust's `f64` functions (maximum over 10^6 arguments per
+//! function measured in `tests/vmath.rs`); NaN, ±∞, ±0, overflow to `∞`, underflow to `0` and
+//! subnormal results, `ln 0 = -∞` and `ln(x < 0) = NaN` as the library gives them. `sin`/`cos`
+//! fall back to the library function, per lane, for `|x| > 10^6` (and `±∞`), beyond which the
+//! three-part reduction is no longer exact; a branch skips those calls unless some lane needs
+//! them. The other functions (`tan`, inverse and other hyperbolic functions, `pow`, `atan2`) are
+//! called once per lane. Each lane equals, bit for bit, the scalar kernel compiled with
+//! [`CompileOptions::inline_math`] (the same instructions on one lane); the default scalar kernel
+//! calls the library and stays bit-identical to the interpreter.
+//!
 //! ## Semantics
-//! Results equal [`sinew_sym::Arena::eval_many`] bit for bit (NaN payloads aside) with one
-//! documented exception: integral *float* exponents `x^k.0` with `|k| ≤ 4` become multiplication
+//! Results of the default scalar kernel equal [`sinew_sym::Arena::eval_many`] bit for bit (NaN
+//! payloads aside) with one documented exception (and the inline math of the two-lane variant,
+//! above): integral *float* exponents `x^k.0` with `|k| ≤ 4` become multiplication
 //! chains (≤ 5 ulp from `powf`). `min`/`max` follow IEEE 754-2019 `minimum`/`maximum` (NaN if either
 //! argument is NaN, `-0 < +0`), as the symbolic core documents them.
 
@@ -68,6 +85,7 @@ mod passes;
 mod print;
 mod rewrite;
 mod spec;
+mod vmath;
 
 pub use emit_c::emit_c;
 pub use error::{JitError, Result};

@@ -4,8 +4,14 @@
 //! Bound: **0 ulp** (bit-identical, any NaN equal to any NaN). Every rewrite the lowering applies is
 //! exact in IEEE arithmetic — integer powers use the very multiplication order of `powi`, negations
 //! move only where the result is bit-identical (signed zeros included), sums and products keep the
-//! interpreter's left-to-right order — and the JIT calls the same Rust `f64` functions as the
-//! interpreter. Two documented exceptions are tested separately: integral *float* exponents
+//! interpreter's left-to-right order — and the (default) scalar JIT calls the same Rust `f64`
+//! functions as the interpreter. The two-lane variant computes `exp`, `log`, `sin`, `cos`, `sincos`
+//! and `tanh` inline (`src/vmath.rs`, within 2 ulp of the library, measured in `tests/vmath.rs`),
+//! so its lanes are compared bit for bit with the scalar kernel compiled with
+//! `CompileOptions::inline_math` (the same instruction sequence on one lane), and, per inline
+//! function, with the library function of the lane's own argument within that 2-ulp bound
+//! ([`inline_functions_per_lane_within_two_ulp`]; comparing whole expressions instead would
+//! amplify the 2 ulp by the expressions' condition numbers). Two documented exceptions are tested separately: integral *float* exponents
 //! (`x^3.0` as `x·x·x` vs `powf`, ≤ 5 ulp: at most three roundings in the chain plus `powf`'s own
 //! sub-ulp error), and the sign of a zero returned by `min`/`max` of `+0` and `-0`, which Rust's
 //! `f64::min`/`max` (the core's reference) leave unspecified while the JIT returns the IEEE
@@ -184,6 +190,15 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         },
     )
     .unwrap();
+    // The scalar kernel with inline math: what each lane of the two-lane variant must equal.
+    let inline = Kernel::from_ir(
+        ir.clone(),
+        &CompileOptions {
+            inline_math: true,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
     // The same code cut into chunks of 3 instructions (values crossing through scratch).
     let chunked = Kernel::from_ir(
         ir.clone(),
@@ -205,6 +220,8 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         ir.eval(&ins, &mut [&mut interp]).unwrap();
         let mut jit = vec![0.0; n];
         k.eval(&ins, &mut [&mut jit]).unwrap();
+        let mut jit_inline = vec![0.0; n];
+        inline.eval(&ins, &mut [&mut jit_inline]).unwrap();
         for (i, x) in arrays.iter().enumerate() {
             ev.input_mut(i).copy_from_slice(x);
         }
@@ -226,7 +243,7 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         ev_chunked.run();
         let mut other_jit = vec![0.0; n];
         let other_ins: Vec<&[f64]> = other_arrays.iter().map(|x| x.as_slice()).collect();
-        k.eval(&other_ins, &mut [&mut other_jit]).unwrap();
+        inline.eval(&other_ins, &mut [&mut other_jit]).unwrap();
         let reference = a
             .eval_many(&roots, |e| {
                 at.all.iter().position(|&x| x == e).map(|i| v[i])
@@ -243,11 +260,17 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
                 ctx()
             );
             prop_assert!(same(ev.output(0)[j], jit[j]), "evaluator: {}", ctx());
+            prop_assert!(same(chunked_jit[j], jit[j]), "chunked: {}", ctx());
             prop_assert!(
-                same(ev2.output(0)[j][pi % 2], jit[j]),
-                "x2 lane: {} vs {}: {}",
+                same(ev2.output(0)[j][pi % 2], jit_inline[j]),
+                "x2 lane: {} vs scalar inline {}: {}",
                 ev2.output(0)[j][pi % 2],
-                jit[j],
+                jit_inline[j],
+                ctx()
+            );
+            prop_assert!(
+                same(ev_chunked.output(0)[j][0], jit_inline[j]),
+                "chunked x2 lane: {}",
                 ctx()
             );
             prop_assert!(
@@ -283,6 +306,54 @@ proptest! {
         points in prop::collection::vec(prop::array::uniform6(value()), 1..6),
     ) {
         check(&recipes, &points)?;
+    }
+
+    /// Each inline function (`exp`, `log`, `sin`, `cos`, `tanh`, and a fused `sincos`) of a random
+    /// expression, two lanes in different regimes (the points include NaN, ±inf, huge and tiny
+    /// values): per lane within **2 ulp** of the library function of that lane's argument (the
+    /// expression's value, output by the same kernel), and NaN, ±inf and ±0 exactly. 2 ulp is the
+    /// bound measured over 10^6 arguments per function in `tests/vmath.rs`.
+    #[test]
+    fn inline_functions_per_lane_within_two_ulp(
+        inner in recipe(),
+        f in 0..6usize,
+        points in prop::collection::vec(prop::array::uniform6(value()), 2..6),
+    ) {
+        let a = Arena::new();
+        let at = Atoms::new(&a);
+        let x = build(&a, &at, &inner);
+        let funcs = [Func::Exp, Func::Log, Func::Sin, Func::Cos, Func::Tanh];
+        let roots: Vec<Expr> = match funcs.get(f) {
+            Some(&g) => vec![a.func(g, x), x],
+            None => vec![a.sin(x), a.cos(x), x],
+        };
+        let ir = Ir::lower(&a, &at.spec(&roots)).unwrap();
+        let k = Kernel::from_ir(ir, &CompileOptions { x2: true, ..CompileOptions::default() }).unwrap();
+        let mut ev2 = k.evaluator_x2().unwrap();
+        let m = roots.len();
+        for pair in points.windows(2) {
+            for (lane, v) in pair.iter().enumerate() {
+                for (i, arr) in Atoms::arrays(v).iter().enumerate() {
+                    ev2.set_lane(lane, i, arr).unwrap();
+                }
+            }
+            ev2.run();
+            let out = ev2.output(0);
+            for (lane, &arg) in out[m - 1].iter().enumerate() {
+                let want: Vec<f64> = match funcs.get(f) {
+                    Some(g) => vec![g.apply(arg)],
+                    None => vec![arg.sin(), arg.cos()],
+                };
+                for (j, &w) in want.iter().enumerate() {
+                    let got = out[j][lane];
+                    if w.is_finite() && w != 0.0 {
+                        prop_assert!(ulps(got, w) <= 2, "lane {lane}: {got:e} vs {w:e} ({} ulp) at {arg:e}: {}", ulps(got, w), a.display(roots[j]));
+                    } else {
+                        prop_assert!(same(got, w), "lane {lane}: {got:e} vs {w:e} at {arg:e}: {}", a.display(roots[j]));
+                    }
+                }
+            }
+        }
     }
 
     /// `e^k.0` for integral `|k| ≤ 4` is a multiplication chain: ≤ 5 ulp from `powf`.

@@ -133,3 +133,101 @@ pub fn ulps(a: f64, b: f64) -> u64 {
 pub fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
+
+/// The filler count giving [`tutorial_like`] its ≈580 arithmetic operations.
+pub const TUTORIAL_FILLER: usize = 180;
+
+/// A kernel with the operation mix of the tutorial arm model's `(M, F)` main function (issue #3):
+/// about 580 arithmetic operations, 8 `exp`, 4 `sincos` (sine and cosine of one angle), 2 `tanh`,
+/// 2 `log` and 6 `sqrt`, over 6 coordinates, 6 speeds, 6 excitations `r` and 40 parameters. The
+/// transcendental arguments stay in a model's ranges (Gaussian force–length curves `exp(-d²/2)`
+/// with `|d| ≤ 2`, softplus-like `log(1 + x²)`), so no lane meets subnormals or overflow.
+/// `arith` filler nodes (about 3 operations each) chain the rest like kinematics do.
+pub fn tutorial_like(arith: usize, seed: u64) -> Synthetic {
+    let a = Arena::new();
+    let mut rng = Rng(seed);
+    let (n, np, nr) = (6, 40, 6);
+    let t = a.time();
+    let q: Vec<Expr> = (0..n).map(|i| a.dynamic(&format!("q{i}"))).collect();
+    let u: Vec<Expr> = (0..n)
+        .map(|i| a.dynamic_derivative(&format!("q{i}"), 1))
+        .collect();
+    let r: Vec<Expr> = (0..nr).map(|i| a.symbol(&format!("r{i}"))).collect();
+    let p: Vec<Expr> = (0..np).map(|i| a.symbol(&format!("p{i}"))).collect();
+    let mut pool: Vec<Expr> = u.clone();
+    let pick = |rng: &mut Rng, pool: &[Expr]| {
+        let k = pool.len();
+        pool[k - 1 - rng.below(k.min(24))]
+    };
+    // Bounded filler: products with parameters, sums, and quotients by 1 + y².
+    let filler = |rng: &mut Rng, pool: &mut Vec<Expr>, count: usize| {
+        for _ in 0..count {
+            let (x, y) = (pick(rng, pool), pick(rng, pool));
+            let pp = p[rng.below(np)];
+            let e = match rng.below(6) {
+                0 | 1 => a.add(a.mul(pp, x), y),
+                2 => a.sub(a.mul(a.mul(x, y), a.float(0.5)), a.mul(pp, x)),
+                3 => a.div(x, a.add(a.int(1), a.mul(y, y))),
+                4 => a.mul(a.add(a.mul(r[rng.below(nr)], x), pp), a.float(0.25)),
+                _ => a.sub(a.mul(pp, y), a.mul(a.float(0.75), x)),
+            };
+            pool.push(e);
+        }
+    };
+    // Four joint angles: sine and cosine of each.
+    for i in 0..4 {
+        let ang = a.add(q[i], a.mul(p[i], q[(i + 1) % n]));
+        pool.push(a.sin(ang));
+        pool.push(a.cos(ang));
+    }
+    filler(&mut rng, &mut pool, arith / 3);
+    // Six muscle path lengths.
+    let mut lengths = Vec::new();
+    for _ in 0..6 {
+        let (dx, dy) = (pick(&mut rng, &pool), pick(&mut rng, &pool));
+        let pp = p[rng.below(np)];
+        let l = a.sqrt(a.add(a.add(a.mul(dx, dx), a.mul(dy, dy)), a.mul(pp, pp)));
+        lengths.push(l);
+        pool.push(l);
+    }
+    filler(&mut rng, &mut pool, arith / 3);
+    // Eight Gaussian curves of bounded arguments (cosines of the angles minus a parameter).
+    for k in 0..8 {
+        let c = pool[n + 2 * (k % 4) + 1]; // a cosine
+        let d = a.sub(c, p[10 + k]);
+        pool.push(a.exp(a.mul(a.mul(d, d), a.float(-0.5))));
+    }
+    // Two smooth steps and two softplus-like terms.
+    for k in 0..2 {
+        let x = pick(&mut rng, &pool);
+        pool.push(a.tanh(a.mul(p[20 + k], x)));
+        let y = pick(&mut rng, &pool);
+        pool.push(a.log(a.add(a.int(1), a.mul(y, y))));
+    }
+    filler(&mut rng, &mut pool, arith - 2 * (arith / 3));
+    // Outputs: a 6x6 "mass matrix" and a 6-vector "force" from the last values.
+    let m: Vec<Expr> = (0..n * n)
+        .map(|_| {
+            let (x, y) = (pick(&mut rng, &pool), pick(&mut rng, &pool));
+            a.add(x, y)
+        })
+        .collect();
+    let tail = pool.len().saturating_sub(60);
+    let mut f: Vec<Vec<Expr>> = vec![Vec::new(); n];
+    for (i, &e) in pool[tail..].iter().enumerate() {
+        f[i % n].push(e);
+    }
+    let f: Vec<Expr> = f.into_iter().map(|s| a.sum(s)).collect();
+    let spec = KernelSpec::new("tutorial_like")
+        .input("t", [t])
+        .input("x", q.iter().chain(u.iter()).copied())
+        .input("r", r)
+        .params("p", p)
+        .output("M", m)
+        .output("F", f);
+    Synthetic {
+        arena: a,
+        spec,
+        n_inputs: [1, 2 * n, nr, np],
+    }
+}

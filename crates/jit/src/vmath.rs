@@ -1,0 +1,498 @@
+//! Inline `exp`, `log`, `sin`/`cos`/`sincos` and `tanh`, emitted as Cranelift IR for either one
+//! lane (`f64`) or two (`f64x2`), so the two-lane kernels need no call (and no spill of every live
+//! xmm register around it: all of them are caller-saved in System V).
+//!
+//! Every function is branch-free straight-line code: range reduction with integer tricks on the
+//! bit pattern, a polynomial or rational kernel, then `select`s for special values. The same
+//! instruction sequence is emitted for one and two lanes, so a two-lane kernel computes, lane by
+//! lane, exactly what the one-lane inline variant computes (bit for bit). Polynomials use `fma`
+//! only if the ISA has it ([`Vm::fma`]); the error-compensated steps never do.
+//!
+//! The algorithms and coefficients are those of Sun's fdlibm (as carried by musl and FreeBSD's
+//! msun: `e_exp.c`, `e_log.c`, `e_rem_pio2.c`, `k_sin.c`, `k_cos.c`) and, for `tanh`, Cephes
+//! (`tanh.c`, S. L. Moshier). Measured accuracy against Rust's `f64` methods (the glibc libm) is in
+//! `tests/vmath.rs` (max ulp over 10^6 arguments per function, asserted there).
+//!
+//! `sin`/`cos` reduce exactly only for `|x| ≤` [`TRIG_INLINE_MAX`]; larger (and infinite)
+//! arguments are flagged per lane and the code generator calls the scalar library function for
+//! those lanes (see `codegen.rs`).
+
+// The coefficients are quoted with the digits their sources print (fdlibm's 21 significant
+// digits), so they can be checked against them; they round to the intended doubles.
+#![allow(clippy::excessive_precision)]
+
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::{ConstantData, InstBuilder, MemFlagsData, Type, types};
+use cranelift_frontend::FunctionBuilder;
+
+use crate::codegen::Lanes;
+
+type V = cranelift_codegen::ir::Value;
+
+/// Largest `|x|` whose `sin`/`cos` the inline code computes: the three-part Cody–Waite reduction by
+/// `π/2` is exact while the quadrant `n = round(x·2/π)` has at most 20 bits (`n·pio2_k` exact), as
+/// in fdlibm's "medium" case (`|x| < 2^20·π/2 ≈ 1.6e6`); `1e6` keeps a margin.
+pub(crate) const TRIG_INLINE_MAX: f64 = 1.0e6;
+
+/// `1.5·2^52`: adding it to a double of magnitude below `2^51` rounds to an integer, which then sits
+/// in the low mantissa bits (two's complement), so `bits(x + SHIFT) - bits(SHIFT)` is that integer.
+const SHIFT: f64 = 6_755_399_441_055_744.0;
+
+/// An emitter of inline math on one or two lanes.
+pub(crate) struct Vm<'x, 'b> {
+    pub(crate) b: &'x mut FunctionBuilder<'b>,
+    pub(crate) lanes: Lanes,
+    /// Use `fma` in polynomial evaluation (only when the ISA has a fused multiply-add; Cranelift
+    /// would otherwise call a library routine).
+    pub(crate) fma: bool,
+}
+
+impl Vm<'_, '_> {
+    fn fty(&self) -> Type {
+        match self.lanes {
+            Lanes::One => types::F64,
+            Lanes::Two => types::F64X2,
+        }
+    }
+
+    fn ity(&self) -> Type {
+        match self.lanes {
+            Lanes::One => types::I64,
+            Lanes::Two => types::I64X2,
+        }
+    }
+
+    /// A float constant (a 128-bit constant-pool load for two lanes).
+    pub(crate) fn c(&mut self, x: f64) -> V {
+        match self.lanes {
+            Lanes::One => self.b.ins().f64const(x),
+            Lanes::Two => self.vconst(types::F64X2, x.to_bits()),
+        }
+    }
+
+    /// An integer constant in every lane.
+    fn ci(&mut self, x: u64) -> V {
+        match self.lanes {
+            Lanes::One => self.b.ins().iconst(types::I64, x as i64),
+            Lanes::Two => self.vconst(types::I64X2, x),
+        }
+    }
+
+    fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
+        let mut bytes = lane_bits.to_le_bytes().to_vec();
+        bytes.extend_from_slice(&lane_bits.to_le_bytes());
+        let h = self.b.func.dfg.constants.insert(ConstantData::from(bytes));
+        self.b.ins().vconst(ty, h)
+    }
+
+    fn bits(&mut self, x: V) -> V {
+        let t = self.ity();
+        self.b.ins().bitcast(t, MemFlagsData::new(), x)
+    }
+
+    fn float(&mut self, i: V) -> V {
+        let t = self.fty();
+        self.b.ins().bitcast(t, MemFlagsData::new(), i)
+    }
+
+    fn add(&mut self, a: V, b: V) -> V {
+        self.b.ins().fadd(a, b)
+    }
+
+    fn sub(&mut self, a: V, b: V) -> V {
+        self.b.ins().fsub(a, b)
+    }
+
+    fn mul(&mut self, a: V, b: V) -> V {
+        self.b.ins().fmul(a, b)
+    }
+
+    fn div(&mut self, a: V, b: V) -> V {
+        self.b.ins().fdiv(a, b)
+    }
+
+    /// `a·k` for a constant `k`.
+    fn mulc(&mut self, a: V, k: f64) -> V {
+        let k = self.c(k);
+        self.mul(a, k)
+    }
+
+    /// `a + k` for a constant `k`.
+    fn addc(&mut self, a: V, k: f64) -> V {
+        let k = self.c(k);
+        self.add(a, k)
+    }
+
+    /// `a·b + c`, fused when the ISA has `fma`.
+    fn mla(&mut self, a: V, b: V, c: V) -> V {
+        if self.fma {
+            self.b.ins().fma(a, b, c)
+        } else {
+            let p = self.mul(a, b);
+            self.add(p, c)
+        }
+    }
+
+    /// `Σ coef[i]·x^(n-1-i)` by Horner's rule (highest degree first).
+    fn horner(&mut self, x: V, coef: &[f64]) -> V {
+        let mut acc = self.c(coef[0]);
+        for &k in &coef[1..] {
+            let k = self.c(k);
+            acc = self.mla(acc, x, k);
+        }
+        acc
+    }
+
+    fn iadd(&mut self, a: V, b: u64) -> V {
+        let b = self.ci(b);
+        self.b.ins().iadd(a, b)
+    }
+
+    fn band(&mut self, a: V, b: u64) -> V {
+        let b = self.ci(b);
+        self.b.ins().band(a, b)
+    }
+
+    fn shl(&mut self, a: V, s: i64) -> V {
+        let s = self.b.ins().iconst(types::I64, s);
+        self.b.ins().ishl(a, s)
+    }
+
+    fn ushr(&mut self, a: V, s: i64) -> V {
+        let s = self.b.ins().iconst(types::I64, s);
+        self.b.ins().ushr(a, s)
+    }
+
+    /// A float comparison with a constant: a condition for [`Vm::sel`].
+    pub(crate) fn cmpc(&mut self, cc: FloatCC, a: V, k: f64) -> V {
+        let k = self.c(k);
+        self.b.ins().fcmp(cc, a, k)
+    }
+
+    /// `if cond { a } else { b }` for a comparison result (an `i8` for one lane, a lane mask for
+    /// two).
+    pub(crate) fn sel(&mut self, cond: V, a: V, b: V) -> V {
+        match self.lanes {
+            Lanes::One => self.b.ins().select(cond, a, b),
+            Lanes::Two => {
+                let mask = self
+                    .b
+                    .ins()
+                    .bitcast(types::F64X2, MemFlagsData::new(), cond);
+                self.b.ins().bitselect(mask, a, b)
+            }
+        }
+    }
+
+    /// A scalar `i8` condition true if `cond` holds in any lane (for a branch).
+    pub(crate) fn any(&mut self, cond: V) -> V {
+        match self.lanes {
+            Lanes::One => cond,
+            Lanes::Two => self.b.ins().vany_true(cond),
+        }
+    }
+
+    /// `2^k` for integer lanes `k` with `-1022 ≤ k ≤ 1023`: the exponent field `(k + 1023) << 52`.
+    fn pow2(&mut self, k: V) -> V {
+        let e = self.iadd(k, 1023);
+        let e = self.shl(e, 52);
+        self.float(e)
+    }
+
+    /// `e^x` (fdlibm `e_exp.c`). Reduction `x = k·ln2 + r`, `|r| ≤ ln2/2`, with `ln2 = ln2_hi +
+    /// ln2_lo` (`ln2_hi` has 32 significant bits, so `k·ln2_hi` and `x - k·ln2_hi` are exact). Then
+    /// `e^r = 1 + 2r/(2 - c)` with `c = r - r²·P(r²)`, `P` of degree 4 (Remez, error `< 2^-59`),
+    /// evaluated as `1 - ((lo - r·c/(2-c)) - hi)`. The scaling by `2^k` is split into `2^k1·2^k2`
+    /// (`k1 = ⌊k/2⌋`), so results down to the subnormal range round once. `x > 709.78…` → `+∞`,
+    /// `x < -745.13…` → `+0`, NaN → NaN.
+    pub(crate) fn exp(&mut self, x: V) -> V {
+        const INV_LN2: f64 = std::f64::consts::LOG2_E; // fdlibm's invln2, 0x3ff71547_652b82fe
+        const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+        const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+        const OVERFLOW: f64 = 7.097_827_128_933_839_730_96e2;
+        const UNDERFLOW: f64 = -7.451_332_191_019_411_084_20e2;
+        let inv = self.c(INV_LN2);
+        let shift = self.c(SHIFT);
+        let kd = self.mla(x, inv, shift);
+        let kf = self.sub(kd, shift);
+        let t = self.mulc(kf, LN2_HI);
+        let hi = self.sub(x, t);
+        let lo = self.mulc(kf, LN2_LO);
+        let r = self.sub(hi, lo);
+        let y = self.exp_kernel(r, hi, lo);
+        // k as an integer, then 2^k = 2^k1 · 2^k2 with k1 = ⌊k/2⌋ (`+2048` keeps the shift logical).
+        let kb = self.bits(kd);
+        let sb = self.ci(SHIFT.to_bits());
+        let k = self.b.ins().isub(kb, sb);
+        let k1 = self.iadd(k, 2048);
+        let k1 = self.ushr(k1, 1);
+        let k1 = self.iadd(k1, (-1024i64) as u64);
+        let k2 = self.b.ins().isub(k, k1);
+        let s1 = self.pow2(k1);
+        let s2 = self.pow2(k2);
+        let y = self.mul(y, s1);
+        let y = self.mul(y, s2);
+        let over = self.cmpc(FloatCC::GreaterThan, x, OVERFLOW);
+        let inf = self.c(f64::INFINITY);
+        let y = self.sel(over, inf, y);
+        let under = self.cmpc(FloatCC::LessThan, x, UNDERFLOW);
+        let zero = self.c(0.0);
+        self.sel(under, zero, y)
+    }
+
+    /// fdlibm's `e^r` for `r = hi - lo`, `|r| ≤ ln2/2`: `1 - ((lo - r·c/(2-c)) - hi)`.
+    fn exp_kernel(&mut self, r: V, hi: V, lo: V) -> V {
+        const P: [f64; 5] = [
+            4.138_136_797_057_238_460_39e-8,
+            -1.653_390_220_546_525_153_90e-6,
+            6.613_756_321_437_934_361_17e-5,
+            -2.777_777_777_701_559_338_42e-3,
+            1.666_666_666_666_660_190_37e-1,
+        ];
+        let t = self.mul(r, r);
+        let p = self.horner(t, &P);
+        let tp = self.mul(t, p);
+        let c = self.sub(r, tp);
+        let rc = self.mul(r, c);
+        let two = self.c(2.0);
+        let d = self.sub(two, c);
+        let q = self.div(rc, d);
+        let u = self.sub(lo, q);
+        let u = self.sub(u, hi);
+        let one = self.c(1.0);
+        self.sub(one, u)
+    }
+
+    /// `ln x` (fdlibm/musl `log.c`). `x = 2^k·(1+f)` with `√2/2 < 1+f < √2` (integer arithmetic on
+    /// the bit pattern; subnormals are first scaled by `2^54`); `s = f/(2+f)`,
+    /// `ln(1+f) = f - hfsq + s·(hfsq + R(s²))`, `hfsq = f²/2`, `R` of degree 7 in `s²` (Remez, error
+    /// `< 2^-58.45`); `ln x = k·ln2_hi + (ln(1+f) + k·ln2_lo)`. `ln 0 = -∞`, `ln(x<0) = NaN`,
+    /// `ln ∞ = ∞`, NaN → NaN.
+    pub(crate) fn log(&mut self, x: V) -> V {
+        const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+        const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+        const LG: [f64; 7] = [
+            6.666_666_666_666_735_130e-1,
+            3.999_999_999_940_941_908e-1,
+            2.857_142_874_366_239_149e-1,
+            2.222_219_843_214_978_396e-1,
+            1.818_357_216_161_805_012e-1,
+            1.531_383_769_920_937_332e-1,
+            1.479_819_860_511_658_591e-1,
+        ];
+        let sub = self.cmpc(FloatCC::LessThan, x, f64::MIN_POSITIVE);
+        let scaled = self.mulc(x, 18_014_398_509_481_984.0); // 2^54
+        let xs = self.sel(sub, scaled, x);
+        // Shift the mantissa range so the exponent field counts from √2/2 (musl's trick).
+        let u = self.bits(xs);
+        let u = self.iadd(u, (0x3ff0_0000u64 - 0x3fe6_a09e) << 32);
+        let e = self.ushr(u, 52);
+        // dk = e - 1023 as a double: 2^52 + e has e in its low mantissa bits.
+        let eb = self.iadd(e, 0x4330_0000_0000_0000);
+        let ef = self.float(eb);
+        let dk = self.addc(ef, -(4_503_599_627_370_496.0 + 1023.0));
+        let adj = self.c(54.0);
+        let zero = self.c(0.0);
+        let adj = self.sel(sub, adj, zero);
+        let dk = self.sub(dk, adj);
+        let m = self.band(u, 0x000f_ffff_ffff_ffff);
+        let m = self.iadd(m, 0x3fe6_a09e_u64 << 32);
+        let m = self.float(m);
+        let f = self.addc(m, -1.0);
+        let ff = self.mul(f, f);
+        let hfsq = self.mulc(ff, 0.5);
+        let two = self.c(2.0);
+        let d = self.add(two, f);
+        let s = self.div(f, d);
+        let z = self.mul(s, s);
+        let w = self.mul(z, z);
+        let p1 = self.horner(w, &[LG[5], LG[3], LG[1]]);
+        let t1 = self.mul(w, p1);
+        let p2 = self.horner(w, &[LG[6], LG[4], LG[2], LG[0]]);
+        let t2 = self.mul(z, p2);
+        let rr = self.add(t2, t1);
+        // s·(hfsq+R) + dk·ln2_lo - hfsq + f + dk·ln2_hi, left to right.
+        let h = self.add(hfsq, rr);
+        let y = self.mul(s, h);
+        let kl = self.mulc(dk, LN2_LO);
+        let y = self.add(y, kl);
+        let y = self.sub(y, hfsq);
+        let y = self.add(y, f);
+        let kh = self.mulc(dk, LN2_HI);
+        let y = self.add(y, kh);
+        let neg = self.cmpc(FloatCC::LessThan, x, 0.0);
+        let nan = self.c(f64::NAN);
+        let y = self.sel(neg, nan, y);
+        let zero_in = self.cmpc(FloatCC::Equal, x, 0.0);
+        let ninf = self.c(f64::NEG_INFINITY);
+        let y = self.sel(zero_in, ninf, y);
+        let inf_in = self.cmpc(FloatCC::Equal, x, f64::INFINITY);
+        let y = self.sel(inf_in, x, y);
+        let nan_in = self.b.ins().fcmp(FloatCC::Unordered, x, x);
+        self.sel(nan_in, x, y)
+    }
+
+    /// `(sin x, cos x, big)` (fdlibm `e_rem_pio2.c` medium case, `k_sin.c`, `k_cos.c`).
+    ///
+    /// Reduction: `n = round(x·2/π)`, `x - n·π/2 = y0 + y1` with `π/2` in three 33-bit parts plus a
+    /// tail (fdlibm's `pio2_1 + pio2_2 + pio2_3 + pio2_3t`, 151 bits). fdlibm subtracts the later
+    /// parts only after detecting cancellation; here they are always subtracted, with exact
+    /// TwoSum steps instead of fdlibm's conditional ones, so `y0 + y1` is exact to far below an
+    /// ulp of `y0` for `|x| ≤` [`TRIG_INLINE_MAX`] without a branch.
+    /// Kernels on `[-π/4, π/4]`: `sin(y) = y + y³·S(y²)` (degree 13, error `< 2^-58`) and
+    /// `cos(y) = 1 - y²/2 + y⁴·C(y²)` (degree 14, error `< 2^-58`), both using the tail `y1`.
+    /// The quadrant `n mod 4` swaps and negates them (sign bits flipped by `xor`).
+    ///
+    /// `big` is true (per lane) where `|x| > TRIG_INLINE_MAX` or `x = ±∞`: those lanes' results are
+    /// meaningless and the caller must replace them. NaN gives NaN.
+    pub(crate) fn sincos(&mut self, x: V) -> (V, V, V) {
+        const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI; // fdlibm's invpio2, 0x3fe45f30_6dc9c883
+        const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+        const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+        const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+        const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
+        const S: [f64; 5] = [
+            1.589_690_995_211_550_102_21e-10,
+            -2.505_076_025_340_686_341_95e-8,
+            2.755_731_370_707_006_767_89e-6,
+            -1.984_126_982_985_794_931_34e-4,
+            8.333_333_333_322_489_461_24e-3,
+        ];
+        const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+        const C: [f64; 6] = [
+            -1.135_964_755_778_819_482_65e-11,
+            2.087_572_321_298_174_827_90e-9,
+            -2.755_731_435_139_066_330_35e-7,
+            2.480_158_728_947_672_941_78e-5,
+            -1.388_888_888_887_410_957_49e-3,
+            4.166_666_666_666_660_190_37e-2,
+        ];
+        let inv = self.c(INV_PIO2);
+        let shift = self.c(SHIFT);
+        let kd = self.mla(x, inv, shift);
+        let fnn = self.sub(kd, shift);
+        // x - fn·π/2 = r1 - fn·pio2_2 - fn·pio2_3 - fn·pio2_3t with r1 = x - fn·pio2_1 and both
+        // products by pio2_2, pio2_3 exact (33-bit parts, |fn| < 2^20); the two subtractions are
+        // error-free transformations (Knuth's TwoSum), so only fn·pio2_3t and the tail sum round.
+        let a = self.mulc(fnn, PIO2_1);
+        let r1 = self.sub(x, a);
+        let w2 = self.mulc(fnn, -PIO2_2);
+        let (s2, e2) = self.two_sum(r1, w2);
+        let w3 = self.mulc(fnn, -PIO2_3);
+        let (s3, e3) = self.two_sum(s2, w3);
+        let w4 = self.mulc(fnn, PIO2_3T);
+        let tail = self.add(e3, e2);
+        let tail = self.sub(tail, w4);
+        let y0 = self.add(s3, tail);
+        let d = self.sub(s3, y0);
+        let y1 = self.add(d, tail);
+
+        let z = self.mul(y0, y0);
+        // sin: y0 - ((z·(y1/2 - v·r) - y1) - v·S1), v = z·y0, r = S(z) (fdlibm's grouping, Horner).
+        let rs = self.horner(z, &S);
+        let v = self.mul(z, y0);
+        let h = self.mulc(y1, 0.5);
+        let vr = self.mul(v, rs);
+        let t = self.sub(h, vr);
+        let t = self.mul(z, t);
+        let t = self.sub(t, y1);
+        let vs = self.mulc(v, S1);
+        let t = self.sub(t, vs);
+        let sin = self.sub(y0, t);
+        // cos: w + (((1 - w) - hz) + (z·r - y0·y1)), hz = z/2, w = 1 - hz, r = z·C(z).
+        let rc = self.horner(z, &C);
+        let rc = self.mul(z, rc);
+        let hz = self.mulc(z, 0.5);
+        let one = self.c(1.0);
+        let w = self.sub(one, hz);
+        let t = self.sub(one, w);
+        let t = self.sub(t, hz);
+        let zr = self.mul(z, rc);
+        let xy = self.mul(y0, y1);
+        let u = self.sub(zr, xy);
+        let t = self.add(t, u);
+        let cos = self.add(w, t);
+
+        // Quadrant n mod 4: odd n swaps; bit 1 of n (of n+1) negates the sine (cosine).
+        let kb = self.bits(kd);
+        let sb = self.ci(SHIFT.to_bits());
+        let n = self.b.ins().isub(kb, sb);
+        let odd = self.band(n, 1);
+        let one_i = self.ci(1);
+        let swap = self.b.ins().icmp(IntCC::Equal, odd, one_i);
+        let s = self.sel(swap, cos, sin);
+        let c = self.sel(swap, sin, cos);
+        let sn = self.band(n, 2);
+        let sn = self.shl(sn, 62);
+        let n1 = self.iadd(n, 1);
+        let cn = self.band(n1, 2);
+        let cn = self.shl(cn, 62);
+        let sbits = self.bits(s);
+        let sbits = self.b.ins().bxor(sbits, sn);
+        let s = self.float(sbits);
+        let cbits = self.bits(c);
+        let cbits = self.b.ins().bxor(cbits, cn);
+        let c = self.float(cbits);
+        // sin(±0) = ±0 exactly (the sign of zero survives no arithmetic above reliably).
+        let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
+        let s = self.sel(is_zero, x, s);
+        let ax = self.b.ins().fabs(x);
+        let big = self.cmpc(FloatCC::GreaterThan, ax, TRIG_INLINE_MAX);
+        (s, c, big)
+    }
+
+    /// Knuth's TwoSum: `(s, e)` with `s = fl(a + b)` and `a + b = s + e` exactly (no condition on
+    /// the magnitudes; six operations, none fused).
+    fn two_sum(&mut self, a: V, b: V) -> (V, V) {
+        let s = self.add(a, b);
+        let bb = self.sub(s, a);
+        let ab = self.sub(s, bb);
+        let da = self.sub(a, ab);
+        let db = self.sub(b, bb);
+        let e = self.add(da, db);
+        (s, e)
+    }
+
+    /// `tanh x` (Cephes `tanh.c`). `|x| < 0.625`: `x + x·z·P(z)/Q(z)`, `z = x²`, `P` degree 2, `Q`
+    /// monic degree 3 (Cody & Waite's form; Cephes reports a peak relative error of `2.5e-16` on
+    /// `[-2, 2]`). Otherwise `sign(x)·(1 - 2/(e^{2|x|} + 1))` with the inline [`Vm::exp`], which
+    /// saturates to ±1 once `e^{2|x|}` overflows. `tanh(±0) = ±0`, NaN → NaN.
+    pub(crate) fn tanh(&mut self, x: V) -> V {
+        const P: [f64; 3] = [
+            -9.643_991_794_250_522_386_28e-1,
+            -9.928_772_310_019_185_865_64e1,
+            -1.614_687_684_417_084_479_52e3,
+        ];
+        const Q: [f64; 4] = [
+            1.0,
+            1.128_116_784_916_329_314_02e2,
+            2.235_488_390_601_005_845_83e3,
+            4.844_063_053_251_254_860_48e3,
+        ];
+        let ax = self.b.ins().fabs(x);
+        let two_ax = self.add(ax, ax);
+        let e = self.exp(two_ax);
+        let e1 = self.addc(e, 1.0);
+        let two = self.c(2.0);
+        let q = self.div(two, e1);
+        let one = self.c(1.0);
+        let big = self.sub(one, q);
+        // copysign(big, x): big ≥ 0.
+        let bb = self.bits(big);
+        let xb = self.bits(x);
+        let sign = self.band(xb, 1 << 63);
+        let bb = self.b.ins().bor(bb, sign);
+        let big = self.float(bb);
+        let z = self.mul(x, x);
+        let p = self.horner(z, &P);
+        let qq = self.horner(z, &Q);
+        let pq = self.div(p, qq);
+        let xz = self.mul(x, z);
+        let t = self.mul(xz, pq);
+        let small = self.add(x, t);
+        let large = self.cmpc(FloatCC::GreaterThanOrEqual, ax, 0.625);
+        let y = self.sel(large, big, small);
+        let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
+        self.sel(is_zero, x, y)
+    }
+}
