@@ -312,12 +312,10 @@ impl<'b> Emitter<'_, 'b, '_> {
         Ok(params)
     }
 
+    /// A constant: `f64const`, or for two lanes a 128-bit constant-pool load (which instructions
+    /// can take as a memory operand, unlike a splat).
     fn constant(&mut self, c: f64) -> CValue {
-        let s = self.b.ins().f64const(c);
-        match self.lanes {
-            Lanes::One => s,
-            Lanes::Two => self.b.ins().splat(types::F64X2, s),
-        }
+        self.vm().c(c)
     }
 
     /// `if cond { a } else { b }` where `cond` is an `fcmp` result (a mask per lane for vectors).
@@ -545,6 +543,11 @@ impl<'b> Emitter<'_, 'b, '_> {
         a: crate::ir::Value,
     ) -> Result<CValue> {
         let ai = a.index();
+        // Two lanes: a constant is re-emitted at each use (a single-use constant-pool operand, see
+        // `Vm::c`) rather than kept live in a vector register that would be spilled.
+        if let (Lanes::Two, Inst::Const(F64(x))) = (self.lanes, f.insts[ai]) {
+            return Ok(self.constant(x));
+        }
         if let Some(&v) = vals.get(&ai) {
             return Ok(v);
         }

@@ -21,8 +21,9 @@
 // digits), so they can be checked against them; they round to the intended doubles.
 #![allow(clippy::excessive_precision)]
 
+use cranelift_codegen::entity::EntityRef;
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
-use cranelift_codegen::ir::{ConstantData, InstBuilder, MemFlagsData, Type, types};
+use cranelift_codegen::ir::{Constant, ConstantData, InstBuilder, MemFlagsData, Type, types};
 use cranelift_frontend::FunctionBuilder;
 
 use crate::codegen::Lanes;
@@ -78,10 +79,17 @@ impl Vm<'_, '_> {
         }
     }
 
+    /// A vector constant under a fresh constant-pool handle. With the usual deduplicating `insert`,
+    /// Cranelift's GVN merges every use of, say, `2.0` into one value live across the whole function,
+    /// which the register allocator then spills and reloads (vector constants are not
+    /// rematerialized the way `f64const` is); a handle per use keeps each constant a single-use
+    /// load next to its user, which the x86-64 backend folds into the instruction's memory operand.
     fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
         let mut bytes = lane_bits.to_le_bytes().to_vec();
         bytes.extend_from_slice(&lane_bits.to_le_bytes());
-        let h = self.b.func.dfg.constants.insert(ConstantData::from(bytes));
+        let pool = &mut self.b.func.dfg.constants;
+        let h = Constant::new(pool.len());
+        pool.set(h, ConstantData::from(bytes));
         self.b.ins().vconst(ty, h)
     }
 
@@ -470,27 +478,31 @@ impl Vm<'_, '_> {
             4.844_063_053_251_254_860_48e3,
         ];
         let ax = self.b.ins().fabs(x);
+        let large = self.cmpc(FloatCC::GreaterThanOrEqual, ax, 0.625);
         let two_ax = self.add(ax, ax);
         let e = self.exp(two_ax);
         let e1 = self.addc(e, 1.0);
+        let z = self.mul(x, x);
+        let p = self.horner(z, &P);
+        let qq = self.horner(z, &Q);
+        let xz = self.mul(x, z);
+        let xzp = self.mul(xz, p);
+        // One division for both branches: 2/(e+1) (large) or x·z·P/Q (small). (The small branch
+        // thus rounds x·z·P before dividing by Q, where Cephes divides P/Q first; measured within
+        // the same bound.)
         let two = self.c(2.0);
-        let q = self.div(two, e1);
+        let num = self.sel(large, two, xzp);
+        let den = self.sel(large, e1, qq);
+        let frac = self.div(num, den);
         let one = self.c(1.0);
-        let big = self.sub(one, q);
+        let big = self.sub(one, frac);
         // copysign(big, x): big ≥ 0.
         let bb = self.bits(big);
         let xb = self.bits(x);
         let sign = self.band(xb, 1 << 63);
         let bb = self.b.ins().bor(bb, sign);
         let big = self.float(bb);
-        let z = self.mul(x, x);
-        let p = self.horner(z, &P);
-        let qq = self.horner(z, &Q);
-        let pq = self.div(p, qq);
-        let xz = self.mul(x, z);
-        let t = self.mul(xz, pq);
-        let small = self.add(x, t);
-        let large = self.cmpc(FloatCC::GreaterThanOrEqual, ax, 0.625);
+        let small = self.add(x, frac);
         let y = self.sel(large, big, small);
         let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
         self.sel(is_zero, x, y)

@@ -299,3 +299,71 @@ fn tanh_within_bound() {
     h.sweep(n, || random_bits(&mut rng));
     h.report();
 }
+
+/// The bench kernel of issue #3 (`common::tutorial_like`) has the tutorial model's operation mix,
+/// and its two-lane evaluation equals the scalar inline kernel lane by lane, bit for bit, with two
+/// different argument sets in the lanes.
+#[test]
+fn tutorial_mix_kernel_has_the_mix_and_lanes_match_scalar_inline() {
+    let s = common::tutorial_like(common::TUTORIAL_FILLER, 7);
+    let ir = sinew_jit::Ir::lower(&s.arena, &s.spec).unwrap();
+    let c = ir.main().op_counts();
+    let arith: usize = ["fadd", "fsub", "fmul", "fdiv", "fneg"]
+        .iter()
+        .map(|n| c.by_name(n))
+        .sum();
+    eprintln!("tutorial_like main: {arith} arithmetic; {c}");
+    assert!(
+        (540..=620).contains(&arith),
+        "{arith} arithmetic operations"
+    );
+    for (name, n) in [
+        ("exp", 8),
+        ("sincos", 4),
+        ("tanh", 2),
+        ("log", 2),
+        ("sqrt", 6),
+    ] {
+        assert_eq!(c.by_name(name), n, "{name}");
+    }
+    let k = Kernel::from_ir(
+        ir.clone(),
+        &CompileOptions {
+            x2: true,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
+    let k_inline = Kernel::from_ir(
+        ir,
+        &CompileOptions {
+            inline_math: true,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
+    let sets = [
+        common::synthetic_inputs(&s, 3),
+        common::synthetic_inputs(&s, 4),
+    ];
+    let mut ev2 = k.evaluator_x2().unwrap();
+    for (lane, set) in sets.iter().enumerate() {
+        for (i, x) in set.iter().enumerate() {
+            ev2.set_lane(lane, i, x).unwrap();
+        }
+    }
+    ev2.run();
+    let mut ev = k_inline.evaluator();
+    for (lane, set) in sets.iter().enumerate() {
+        for (i, x) in set.iter().enumerate() {
+            ev.input_mut(i).copy_from_slice(x);
+        }
+        ev.run();
+        for j in 0..2 {
+            for (e, (&pair, &scalar)) in ev2.output(j).iter().zip(ev.output(j)).enumerate() {
+                assert!(scalar.is_finite());
+                assert!(same(pair[lane], scalar), "output {j}[{e}] lane {lane}");
+            }
+        }
+    }
+}

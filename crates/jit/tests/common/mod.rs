@@ -135,7 +135,7 @@ pub fn same(a: f64, b: f64) -> bool {
 }
 
 /// The filler count giving [`tutorial_like`] its ≈580 arithmetic operations.
-pub const TUTORIAL_FILLER: usize = 180;
+pub const TUTORIAL_FILLER: usize = 135;
 
 /// A kernel with the operation mix of the tutorial arm model's `(M, F)` main function (issue #3):
 /// about 580 arithmetic operations, 8 `exp`, 4 `sincos` (sine and cosine of one angle), 2 `tanh`,
@@ -182,6 +182,7 @@ pub fn tutorial_like(arith: usize, seed: u64) -> Synthetic {
     }
     filler(&mut rng, &mut pool, arith / 3);
     // Six muscle path lengths.
+    // Every transcendental result also feeds an output directly (none is dead code).
     let mut lengths = Vec::new();
     for _ in 0..6 {
         let (dx, dy) = (pick(&mut rng, &pool), pick(&mut rng, &pool));
@@ -195,14 +196,20 @@ pub fn tutorial_like(arith: usize, seed: u64) -> Synthetic {
     for k in 0..8 {
         let c = pool[n + 2 * (k % 4) + 1]; // a cosine
         let d = a.sub(c, p[10 + k]);
-        pool.push(a.exp(a.mul(a.mul(d, d), a.float(-0.5))));
+        let e = a.exp(a.mul(a.mul(d, d), a.float(-0.5)));
+        lengths.push(e);
+        pool.push(e);
     }
     // Two smooth steps and two softplus-like terms.
     for k in 0..2 {
         let x = pick(&mut rng, &pool);
-        pool.push(a.tanh(a.mul(p[20 + k], x)));
+        let th = a.tanh(a.mul(p[20 + k], x));
+        lengths.push(th);
+        pool.push(th);
         let y = pick(&mut rng, &pool);
-        pool.push(a.log(a.add(a.int(1), a.mul(y, y))));
+        let lg = a.log(a.add(a.int(1), a.mul(y, y)));
+        lengths.push(lg);
+        pool.push(lg);
     }
     filler(&mut rng, &mut pool, arith - 2 * (arith / 3));
     // Outputs: a 6x6 "mass matrix" and a 6-vector "force" from the last values.
@@ -214,7 +221,7 @@ pub fn tutorial_like(arith: usize, seed: u64) -> Synthetic {
         .collect();
     let tail = pool.len().saturating_sub(60);
     let mut f: Vec<Vec<Expr>> = vec![Vec::new(); n];
-    for (i, &e) in pool[tail..].iter().enumerate() {
+    for (i, &e) in pool[tail..].iter().chain(&lengths).enumerate() {
         f[i % n].push(e);
     }
     let f: Vec<Expr> = f.into_iter().map(|s| a.sum(s)).collect();
