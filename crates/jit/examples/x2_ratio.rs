@@ -29,12 +29,22 @@ fn main() {
         inline_math,
         ..CompileOptions::default()
     };
-    let t = Instant::now();
+    // Compile times (Cranelift only, lowering excluded), minimum of 20.
+    for (label, x2, inline) in [
+        ("scalar", false, false),
+        ("scalar inline_math", false, true),
+        ("scalar + x2", true, false),
+    ] {
+        let best = (0..20)
+            .map(|_| {
+                let t = Instant::now();
+                black_box(Kernel::from_ir(ir.clone(), &opts(x2, inline)).unwrap());
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min);
+        println!("compile {label}: {:.2} ms", best * 1e3);
+    }
     let k = Kernel::from_ir(ir.clone(), &opts(true, false)).unwrap();
-    println!(
-        "compile scalar + x2: {:.2} ms",
-        t.elapsed().as_secs_f64() * 1e3
-    );
     let k_inline = Kernel::from_ir(ir, &opts(false, true)).unwrap();
     let inputs = common::synthetic_inputs(&s, 3);
     let other = common::synthetic_inputs(&s, 4);

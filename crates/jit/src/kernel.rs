@@ -40,7 +40,8 @@ pub type RawKernelFn =
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CompileOptions {
     /// Also compile the two-lane (`f64x2`) variant for [`Kernel::eval_x2`] and [`EvaluatorX2`]
-    /// (default false: it doubles compile time).
+    /// (default false: with its inline math it costs several times the scalar compile time, ~15 ms
+    /// vs ~3 ms for the tutorial-mix bench kernel).
     pub x2: bool,
     /// Run Cranelift's IR verifier (default: on in debug builds, off in release builds).
     pub verifier: bool,
@@ -48,10 +49,12 @@ pub struct CompileOptions {
     /// (default 4096), bounding register-allocation time for huge kernels.
     pub chunk: usize,
     /// Emit `exp`, `log`, `sin`, `cos`, `sincos` and `tanh` inline in the *scalar* variant too, as
-    /// the two-lane variant always does (default false). Inline results are within a couple of
-    /// ulps of Rust's `f64` functions (see the crate docs), not bit-identical to the interpreter;
-    /// the default keeps the scalar kernel bit-identical to [`Ir::eval`] and measured no faster
-    /// with inline math on the tutorial-like bench kernel (see `benches/eval.rs`).
+    /// the two-lane variant always does (default false). Inline results are within 2 ulp of Rust's
+    /// `f64` functions (see the crate docs), not bit-identical to the interpreter. Default off
+    /// because it does not pay for one lane: on the tutorial-mix bench kernel the scalar inline
+    /// kernel measured ~9% *slower* than calling the library (342 vs 314 ns per evaluation,
+    /// `examples/x2_ratio.rs`) and compiles ~3× slower, while the call-based default stays bit-identical
+    /// to [`Ir::eval`] and [`emit_c`](crate::emit_c).
     pub inline_math: bool,
 }
 
