@@ -209,7 +209,8 @@ impl Vm<'_, '_> {
 
     /// `e^x` (fdlibm `e_exp.c`). Reduction `x = k·ln2 + r`, `|r| ≤ ln2/2`, with `ln2 = ln2_hi +
     /// ln2_lo` (`ln2_hi` has 32 significant bits, so `k·ln2_hi` and `x - k·ln2_hi` are exact). Then
-    /// `e^r = 1 + 2r/(2 - c)` with `c = r - r²·P(r²)`, `P` of degree 4 (Remez, error `< 2^-59`),
+    /// `e^r = 1 + 2r/(2 - c)` with `c = r - r²·P(r²)`, `P` of degree 4 in `r²` (fdlibm's P1..P5: the
+    /// Remez fit `r·(e^r + 1)/(e^r - 1) ≈ 2 + r²·P(r²)`, error `< 2^-59`),
     /// evaluated as `1 - ((lo - r·c/(2-c)) - hi)`. The scaling by `2^k` is split into `2^k1·2^k2`
     /// (`k1 = ⌊k/2⌋`), so results down to the subnormal range round once. `x > 709.78…` → `+∞`,
     /// `x < -745.13…` → `+0`, NaN → NaN.
