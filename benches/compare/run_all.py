@@ -1,0 +1,143 @@
+"""Issue #9's side-by-side comparison on the tutorial's 3 s ``biceps_pulse`` run, in one run:
+SciPy (``tutorial_scipy.py``, the tutorial's own pipeline), CasADi CVODES
+(``casadi_tutorial.py``), diffsol tsit45 and BDF (``diffsol_tutorial.py``) and Sinew (the
+``sinew`` binary). Prints a table of time per simulation, max abs error against the reference
+trajectory (``tests/data/arm_lever_checks.json``) and Sinew's speed-up ratios::
+
+    cargo build --release -j2 -p sinew-cli
+    pip install sympy scipy numpy casadi pydiffsol
+    python3 benches/compare/run_all.py [--repeat N] [--skip-scipy]
+
+Sinew: ``sinew simulate`` (DOPRI5) at each tolerance, ``--repeat`` times; its time is the median
+of the ``timing.integrate_s`` the binary reports (integration and sampling; parsing and compiling
+are excluded, as the other tools' model building is), and ``sinew bench --scenario`` gives the
+median of 21 in-process runs at the default tolerances as a cross-check. The ratios compare
+Sinew with each tool at the loosest tolerance where the tool's error is ≤ 1e-5 (Sinew at its own
+loosest such tolerance) and at equal ``rtol = 1e-6``.
+"""
+import argparse
+import json
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+import arm_lever_model as alm
+
+HERE = pathlib.Path(__file__).resolve().parent
+SINEW = alm.ROOT / 'target' / 'release' / 'sinew'
+TARGET_ERROR = 1e-5
+
+
+def python(script, *args):
+    out = subprocess.run([sys.executable, str(HERE / script), *args], check=True,
+                         capture_output=True, text=True).stdout
+    return out
+
+
+def sinew_runs(sc, repeat):
+    """Sinew DOPRI5 at each tolerance of ``arm_lever_model.RTOLS`` (``atol = rtol / 100``)."""
+    ref = np.array(sc['x'])
+    keys = ('t_span', 't_eval', 'initial_state', 'parameter_values', 'input_schedule')
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = pathlib.Path(tmp) / 'biceps_pulse.json'
+        path.write_text(json.dumps({k: sc[k] for k in keys}))
+        for rtol in alm.RTOLS:
+            times, doc = [], None
+            for _ in range(repeat):
+                out = subprocess.run(
+                    [str(SINEW), 'simulate', str(alm.MODEL), '--scenario', str(path),
+                     '--rtol', repr(rtol), '--atol', repr(rtol / 100), '--out', '-'],
+                    check=True, capture_output=True, text=True).stdout
+                doc = json.loads(out)
+                times.append(doc['timing']['integrate_s'])
+            rows.append({'tool': 'sinew dopri5', 'rtol': rtol, 'atol': rtol / 100,
+                         'time_s': float(np.median(times)),
+                         'error': float(np.max(np.abs(np.array(doc['x']) - ref))),
+                         'nfev': doc['stats']['nfev']})
+        bench = json.loads(subprocess.run(
+            [str(SINEW), 'bench', str(alm.MODEL), '--scenario', str(path), '--json'],
+            check=True, capture_output=True, text=True).stdout)
+    return rows, bench
+
+
+def scipy_runs(repeat):
+    """The tutorial's SciPy pipeline: RK45 over the whole run (one ``solve_ivp`` call) at the
+    tutorial's tolerances and at ``rtol = 1e-6``; the script reports times and ``q1(3)``."""
+    out = python('tutorial_scipy.py', '--repeat', str(repeat))
+    rows = []
+    pat = re.compile(r'solve_ivp RK45 biceps_pulse 3 s \((.*?)\): ([\d.]+) ms.*q1\(3\) = (\S+)')
+    for m in pat.finditer(out):
+        label = m.group(1)
+        rtol = 1e-3 if 'tutorial' in label else 1e-6
+        rows.append({'tool': 'scipy RK45', 'rtol': rtol, 'atol': 1e-6 if rtol == 1e-3 else 1e-8,
+                     'time_s': float(m.group(2)) / 1e3, 'q1_end': float(m.group(3))})
+    return rows, out
+
+
+def pick(rows, tool):
+    """The fastest run of ``tool`` with error ≤ ``TARGET_ERROR``, and its run at rtol 1e-6."""
+    mine = [r for r in rows if r['tool'] == tool]
+    ok = [r for r in mine if r.get('error', np.inf) <= TARGET_ERROR]
+    best = min(ok, key=lambda r: r['time_s']) if ok else None
+    equal = next((r for r in mine if r['rtol'] == 1e-6), None)
+    return best, equal
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--repeat', type=int, default=21, help='timed runs per configuration')
+    ap.add_argument('--skip-scipy', action='store_true', help='skip the (slow) SciPy pipeline')
+    args = ap.parse_args()
+    if not SINEW.exists():
+        sys.exit(f'{SINEW} not found: run `cargo build --release -j2 -p sinew-cli` first')
+    sc = alm.scenario('biceps_pulse')
+    ref = np.array(sc['x'])
+    rows, bench = sinew_runs(sc, args.repeat)
+    rows += json.loads(python('casadi_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
+    rows += json.loads(python('diffsol_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
+    scipy = []
+    if not args.skip_scipy:
+        scipy, _ = scipy_runs(max(3, args.repeat // 7))
+        for r in scipy:
+            r['q1_error'] = abs(r['q1_end'] - ref[-1][0])
+
+    print(f'biceps_pulse 3 s; time = median of {args.repeat} runs; error = max abs over 301 '
+          'samples x 10 states vs the DOP853 1e-12 reference')
+    print(f"{'tool':16} {'rtol':>7} {'atol':>7} {'time [ms]':>10} {'error':>9}")
+    for r in rows:
+        print(f"{r['tool']:16} {r['rtol']:7.0e} {r['atol']:7.0e} {r['time_s'] * 1e3:10.4f} "
+              f"{r['error']:9.2e}")
+    for r in scipy:
+        print(f"{r['tool']:16} {r['rtol']:7.0e} {r['atol']:7.0e} {r['time_s'] * 1e3:10.4f} "
+              f"{'q1(3) off ' + format(r['q1_error'], '.1e'):>9}  (one solve_ivp across the "
+              'switches; the script reports only q1(3))')
+    print(f"sinew bench (in-process, DOPRI5 rtol 1e-6 atol 1e-8, median of 21): "
+          f"{bench['simulate_s'] * 1e3:.4f} ms; (M, F) eval {bench['eval_ns']['mass_forcing']:.0f}"
+          f" ns, rhs {bench['eval_ns']['rhs']:.0f} ns")
+
+    s_best, s_equal = pick(rows, 'sinew dopri5')
+    print('\nSinew speed-up (tool time / Sinew time):')
+    for tool in ('casadi cvodes', 'diffsol tsit45', 'diffsol bdf'):
+        best, equal = pick(rows, tool)
+        parts = []
+        if best and s_best:
+            parts.append(f"error <= {TARGET_ERROR:.0e}: {best['time_s'] / s_best['time_s']:.1f}x "
+                         f"(tool rtol {best['rtol']:.0e} err {best['error']:.1e}, sinew rtol "
+                         f"{s_best['rtol']:.0e} err {s_best['error']:.1e})")
+        if equal and s_equal:
+            parts.append(f"rtol 1e-6: {equal['time_s'] / s_equal['time_s']:.1f}x "
+                         f"(err {equal['error']:.1e} vs {s_equal['error']:.1e})")
+        print(f'  {tool:16} ' + '; '.join(parts))
+    for r in scipy:
+        if s_equal:
+            print(f"  scipy RK45 rtol {r['rtol']:.0e}: {r['time_s'] / s_equal['time_s']:.0f}x "
+                  'Sinew at rtol 1e-6')
+
+
+if __name__ == '__main__':
+    main()
