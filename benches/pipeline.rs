@@ -1,9 +1,11 @@
-//! The whole pipeline on the tutorial's arm-and-lever model, stage by stage: derive natively, import
-//! the SymPy export, compile (with and without the Jacobian kernel), one `(M, F)` evaluation, one
-//! right-hand side `ẋ = M⁻¹F`, the 3 s `biceps_pulse` simulation per method at default
-//! tolerances, and sweep throughput (64 runs) at 1 and 2 threads. Small sample sizes: the whole
-//! bench takes a few minutes. Run with `cargo bench --bench pipeline`; the SymPy + SciPy
-//! counterpart is `benches/compare/tutorial_scipy.py`.
+//! The whole pipeline on the tutorial's arm-and-lever model, stage by stage: derive natively (and
+//! the n-link pendulum on a cart, n = 5, 10, 25, for scale), import the SymPy export, compile
+//! (with and without the Jacobian kernel), one `(M, F)` evaluation, one right-hand side
+//! `ẋ = M⁻¹F`, the 3 s `biceps_pulse` simulation per method at default tolerances, and sweep
+//! throughput (64 perturbed-parameter runs through `sinew::simulate`) at 1 and 2 threads. Small
+//! sample sizes: the whole bench takes a few minutes. Run with `cargo bench --bench pipeline`;
+//! the kernel against the C baselines is `benches/tutorial_kernel.rs`, the SymPy + SciPy,
+//! CasADi and diffsol counterparts are in `benches/compare/` (`run_all.py`).
 #![allow(
     missing_docs,
     reason = "criterion_group! generates an undocumented public function"
@@ -13,14 +15,40 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use serde_json::json;
+use rayon::prelude::*;
 use sinew::import::{InputSchedule, Scenario};
 use sinew::ode::{Method, System};
-use sinew::{BuildOptions, CompiledModel, InitOptions, ModelSystem, SimOptions};
+use sinew::{
+    BuildOptions, CompiledModel, InitOptions, ModelParts, ModelSystem, OdeModel, SimOptions,
+};
+use sinew_mech::World;
+use sinew_mech::models::n_link_pendulum_on_cart;
 
-#[allow(dead_code)]
-#[path = "../examples/sweep/core.rs"]
-mod core;
+fn parameter_index(compiled: &CompiledModel, name: &str) -> usize {
+    compiled
+        .parameter_names
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("the tutorial model has a parameter {name}"))
+}
+
+/// Kane's method on PyDy's n-link pendulum on a cart, to the model `M ẋ = F`.
+fn n_link_chain(n: usize) -> OdeModel {
+    let w = World::new();
+    let m = n_link_pendulum_on_cart(&w, n, false, false).expect("derives");
+    let states: Vec<_> = m.q.iter().chain(&m.u).copied().collect();
+    let parts = ModelParts {
+        name: format!("n_link_pendulum_on_cart_{n}"),
+        parameter_values: vec![1.0; m.parameters.len()],
+        initial_state: vec![0.0; states.len()],
+        mass_matrix: m.kane.mass_matrix_full().expect("M").to_rows(),
+        forcing: m.kane.forcing_full().expect("F").into_vec(),
+        states,
+        parameters: m.parameters.clone(),
+        ..ModelParts::default()
+    };
+    OdeModel::from_parts(w.into_arena(), parts).expect("a valid model")
+}
 
 fn biceps_pulse() -> InputSchedule {
     InputSchedule {
@@ -39,6 +67,11 @@ fn pipeline(c: &mut Criterion) {
     g.bench_function("derive tutorial (native)", |b| {
         b.iter(|| sinew::tutorial::arm_lever().expect("derives"))
     });
+    for n in [5, 10, 25] {
+        g.bench_function(format!("derive n-link pendulum on cart, n = {n}"), |b| {
+            b.iter(|| n_link_chain(black_box(n)))
+        });
+    }
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm_lever.json");
     let text = std::fs::read_to_string(path).expect("tests/data/arm_lever.json");
     g.bench_function("import arm_lever.json", |b| {
@@ -119,27 +152,41 @@ fn pipeline(c: &mut Criterion) {
         });
     }
 
-    let spec = core::Spec::parse(
-        &json!({
-            "parameters": [
-                {"name": "k", "low": 1, "high": 10},
-                {"name": "level:e_biceps:1", "low": 0.2, "high": 1.0}
-            ],
-            "design": {"kind": "latin_hypercube", "n": 64, "seed": 1},
-            "t_span": [0, 3], "n_samples": 301,
-            "input_schedule": biceps_pulse(),
-            "metrics": ["final:q1", "max:F_T_biceps", "integral:F_M_biceps"]
-        })
-        .to_string(),
-    )
-    .expect("valid spec");
+    // Sweep throughput: 64 biceps runs with the lever stiffness k and the biceps' peak isometric
+    // force perturbed (neither changes the consistent initial configuration), each through
+    // `sinew::simulate` on the shared compiled model, on a rayon pool of 1 or 2 threads.
     let fast = CompiledModel::build(&model, BuildOptions { jacobian: false }).expect("builds");
-    let plan = core::Plan::new(&spec, &fast).expect("valid plan");
-    let runs: Vec<usize> = (0..plan.points.len()).collect();
+    let k_index = parameter_index(&fast, "k");
+    let f_index = parameter_index(&fast, "F_M_max_biceps");
+    let runs: Vec<Scenario> = (0..64)
+        .map(|i| {
+            let mut p = fast.parameter_values.clone();
+            p[k_index] = 1.0 + 9.0 * (i % 8) as f64 / 7.0;
+            p[f_index] *= 0.7 + 0.6 * (i / 8) as f64 / 7.0;
+            Scenario {
+                parameter_values: Some(p),
+                ..scenario.clone()
+            }
+        })
+        .collect();
+    let opts = SimOptions::default();
     for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
         g.bench_function(format!("sweep 64 runs, {threads} thread(s)"), |b| {
             b.iter(|| {
-                core::run_sweep(&fast, Some(&model), &plan, &runs, threads, &|| {}).expect("sweeps")
+                pool.install(|| {
+                    runs.par_iter()
+                        .map(|sc| {
+                            sinew::simulate(&fast, sc, &opts)
+                                .expect("simulates")
+                                .t
+                                .len()
+                        })
+                        .sum::<usize>()
+                })
             })
         });
     }

@@ -1,0 +1,194 @@
+//! Issue #3's kernel benchmark: the tutorial's `(M, F)` kernel (mass matrix and forcing, the
+//! activation dynamics `da/dt` included; `tests/data/arm_lever.json`) evaluated side by side, at
+//! the same inputs (the first point of `tests/data/arm_lever_checks.json`), by
+//!
+//! - Sinew's JIT through [`Evaluator::run`](sinew::jit::Evaluator::run) with the parameter
+//!   prelude cached (the hot-loop path), through the checked [`Kernel::eval`] (prelude and main
+//!   on every call), and through the two-lane `f64x2` evaluator (two points per call);
+//! - with `--features c-baseline`: gcc -O2 on Sinew's own C (`benches/c/tutorial_sinew.c`), main
+//!   with the prelude cached and prelude + main, and gcc -O2 on SymPy's `cse` + `ccode` C
+//!   (`benches/c/tutorial_sympy.c`), which recomputes everything on every call.
+//!
+//! Also the compile time of each kernel: lowering the `(M, F)` spec to IR, Cranelift on that IR
+//! (the issue's "kernel compile ≤ 5 ms" is the sum), and Cranelift on the outputs and Jacobian
+//! IRs. Run with `cargo bench --bench tutorial_kernel --features c-baseline`.
+#![allow(
+    missing_docs,
+    reason = "criterion_group! generates an undocumented public function"
+)]
+
+#[cfg(feature = "c-baseline")]
+#[path = "common/c_baseline.rs"]
+mod c_baseline;
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use sinew::jit::{CompileOptions, Ir, Kernel, KernelSpec};
+use sinew::{BuildOptions, CompiledModel, OdeModel};
+
+const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm_lever.json");
+const CHECKS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/data/arm_lever_checks.json"
+);
+
+/// The `(M, F)` spec as `src/compile.rs` builds it (arrays `t, x, r, p → m, f`).
+fn mass_forcing_spec(model: &OdeModel) -> KernelSpec {
+    KernelSpec::new("mass_forcing")
+        .input("t", [model.time])
+        .input("x", model.states.iter().copied())
+        .input("r", model.inputs.iter().copied())
+        .params("p", model.parameters.iter().copied())
+        .output("m", model.mass_matrix.iter().flatten().copied())
+        .output("f", model.forcing.iter().copied())
+}
+
+/// `(t, x, r)` of the first check point.
+fn first_point() -> (f64, Vec<f64>, Vec<f64>) {
+    let text = std::fs::read_to_string(CHECKS).expect("tests/data/arm_lever_checks.json");
+    let doc: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
+    let pt = &doc["points"][0];
+    let v = |k: &str| -> Vec<f64> {
+        pt[k]
+            .as_array()
+            .expect("an array")
+            .iter()
+            .map(|x| x.as_f64().expect("a number"))
+            .collect()
+    };
+    (pt["t"].as_f64().expect("t"), v("x"), v("r"))
+}
+
+fn compile(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
+    let mut g = c.benchmark_group("tutorial_kernel/compile");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+    let spec = mass_forcing_spec(model);
+    g.bench_function("lower (M, F)", |b| {
+        b.iter(|| Ir::lower(&model.arena, black_box(&spec)).expect("lowers"))
+    });
+    let opts = CompileOptions::default();
+    g.bench_function("lower + cranelift (M, F)", |b| {
+        b.iter(|| {
+            let ir = Ir::lower(&model.arena, black_box(&spec)).expect("lowers");
+            Kernel::from_ir(ir, &opts).expect("compiles")
+        })
+    });
+    let jacobian = compiled.jacobian.as_ref().expect("built with the Jacobian");
+    for (name, k) in [
+        ("(M, F)", &compiled.mass_forcing),
+        ("outputs", &compiled.outputs),
+        ("jacobian", jacobian),
+    ] {
+        eprintln!("tutorial_kernel {name}: {}", k.ir().op_counts());
+        g.bench_function(format!("cranelift {name}"), |b| {
+            b.iter_batched(
+                || k.ir().clone(),
+                |ir| Kernel::from_ir(ir, &opts).expect("compiles"),
+                BatchSize::SmallInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
+    let mut g = c.benchmark_group("tutorial_kernel/eval");
+    g.sample_size(50)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    let (t, x, r) = first_point();
+    let p = model.parameter_values.clone();
+
+    let k = &compiled.mass_forcing;
+    let mut ev = k.evaluator();
+    for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
+        ev.set_input(i, a).expect("lengths of the model");
+    }
+    ev.run();
+    g.bench_function("jit evaluator (prelude cached)", |b| {
+        b.iter(|| {
+            ev.input_mut(1)[0] = black_box(x[0]);
+            ev.run();
+            black_box(ev.output(1)[9])
+        })
+    });
+    let (mut m, mut f) = (vec![0.0; 100], vec![0.0; 10]);
+    g.bench_function("jit Kernel::eval (prelude + main, checked)", |b| {
+        b.iter(|| {
+            k.eval(
+                &[&[t], black_box(&x), &r, &p],
+                &mut [m.as_mut_slice(), f.as_mut_slice()],
+            )
+            .expect("lengths of the model");
+            black_box(f[9])
+        })
+    });
+    let x2 = Kernel::from_ir(
+        k.ir().clone(),
+        &CompileOptions {
+            x2: true,
+            ..CompileOptions::default()
+        },
+    )
+    .expect("compiles");
+    let mut ev2 = x2.evaluator_x2().expect("has the x2 variant");
+    for lane in 0..2 {
+        for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
+            ev2.set_lane(lane, i, a).expect("lengths of the model");
+        }
+    }
+    ev2.run();
+    g.bench_function("jit f64x2 evaluator (two points per call)", |b| {
+        b.iter(|| {
+            ev2.input_mut(1)[0][1] = black_box(x[0]);
+            ev2.run();
+            black_box(ev2.output(1)[9][1])
+        })
+    });
+
+    #[cfg(feature = "c-baseline")]
+    {
+        use c_baseline::{CACHE_LEN, N_P, N_R, N_X};
+        let ta = [t];
+        let xa: [f64; N_X] = x.clone().try_into().expect("10 states");
+        let ra: [f64; N_R] = r.clone().try_into().expect("2 inputs");
+        let pa: [f64; N_P] = p.clone().try_into().expect("19 parameters");
+        let mut cache = [0.0; CACHE_LEN];
+        let (mut m, mut f) = ([0.0; N_X * N_X], [0.0; N_X]);
+        c_baseline::sinew_prelude(&ta, &xa, &ra, &pa, &mut cache);
+        g.bench_function("gcc -O2 Sinew C (prelude cached)", |b| {
+            b.iter(|| {
+                c_baseline::sinew_main(&ta, black_box(&xa), &ra, &pa, &cache, &mut m, &mut f);
+                black_box(f[9])
+            })
+        });
+        g.bench_function("gcc -O2 Sinew C (prelude + main)", |b| {
+            b.iter(|| {
+                c_baseline::sinew_prelude(&ta, &xa, &ra, black_box(&pa), &mut cache);
+                c_baseline::sinew_main(&ta, black_box(&xa), &ra, &pa, &cache, &mut m, &mut f);
+                black_box(f[9])
+            })
+        });
+        g.bench_function("gcc -O2 SymPy cse+ccode C", |b| {
+            b.iter(|| {
+                c_baseline::tutorial_sympy(&ta, black_box(&xa), &ra, &pa, &mut m, &mut f);
+                black_box(f[9])
+            })
+        });
+    }
+    g.finish();
+}
+
+fn tutorial_kernel(c: &mut Criterion) {
+    let model = sinew::import::load_model(MODEL).expect("tests/data/arm_lever.json");
+    let compiled = CompiledModel::build(&model, BuildOptions { jacobian: true }).expect("builds");
+    compile(c, &model, &compiled);
+    eval(c, &model, &compiled);
+}
+
+criterion_group!(benches, tutorial_kernel);
+criterion_main!(benches);
