@@ -9,9 +9,11 @@ trajectory (``tests/data/arm_lever_checks.json``) and Sinew's speed-up ratios::
     python3 benches/compare/run_all.py [--repeat N] [--skip-scipy]
 
 Sinew: ``sinew simulate`` (DOPRI5) at each tolerance, ``--repeat`` times; its time is the median
-of the ``timing.integrate_s`` the binary reports (integration and sampling; parsing and compiling
-are excluded, as the other tools' model building is), and ``sinew bench --scenario`` gives the
-median of 21 in-process runs at the default tolerances as a cross-check. The ratios compare
+of the ``timing.integrate_s`` the binary reports (the integration with its dense output at the
+301 samples; parsing and compiling are excluded, as the other tools' model building is, and so is
+the evaluation of the model's 8 named outputs at the samples, which the other tools do not
+compute). ``sinew bench --scenario`` gives the median of 21 in-process runs of the whole
+``sinew::simulate`` (outputs included) at the default tolerances. The ratios compare
 Sinew with each tool at the loosest tolerance where the tool's error is ≤ 1e-5 (Sinew at its own
 loosest such tolerance) and at equal ``rtol = 1e-6``.
 """
@@ -116,7 +118,8 @@ def main():
         print(f"{r['tool']:16} {r['rtol']:7.0e} {r['atol']:7.0e} {r['time_s'] * 1e3:10.4f} "
               f"{'q1(3) off ' + format(r['q1_error'], '.1e'):>9}  (one solve_ivp across the "
               'switches; the script reports only q1(3))')
-    print(f"sinew bench (in-process, DOPRI5 rtol 1e-6 atol 1e-8, median of 21): "
+    print(f"sinew bench (in-process sinew::simulate with the 8 outputs, DOPRI5 rtol 1e-6 "
+          f"atol 1e-8, median of 21): "
           f"{bench['simulate_s'] * 1e3:.4f} ms; (M, F) eval {bench['eval_ns']['mass_forcing']:.0f}"
           f" ns, rhs {bench['eval_ns']['rhs']:.0f} ns")
 
