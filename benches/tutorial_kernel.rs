@@ -11,7 +11,11 @@
 //!
 //! Also the compile time of each kernel: lowering the `(M, F)` spec to IR, Cranelift on that IR
 //! (the issue's "kernel compile ≤ 5 ms" is the sum), and Cranelift on the outputs and Jacobian
-//! IRs. Run with `cargo bench --bench tutorial_kernel --features c-baseline`.
+//! IRs. After the criterion figures, the scalar JIT, the f64x2 JIT and the two gcc builds are
+//! timed again in alternation (2000 rounds of 200 calls each, minimum and median per call, and
+//! each minimum relative to SymPy's C), because on a shared machine the load changes between
+//! criterion's one-after-the-other measurements and skews their ratios. Run with
+//! `cargo bench --bench tutorial_kernel --features c-baseline`.
 #![allow(
     missing_docs,
     reason = "criterion_group! generates an undocumented public function"
@@ -22,7 +26,7 @@
 mod c_baseline;
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use sinew::jit::{CompileOptions, Ir, Kernel, KernelSpec};
@@ -59,6 +63,39 @@ fn first_point() -> (f64, Vec<f64>, Vec<f64>) {
             .collect()
     };
     (pt["t"].as_f64().expect("t"), v("x"), v("r"))
+}
+
+/// A benchmarked function for [`interleaved`].
+type Timed<'a> = (&'static str, Box<dyn FnMut() + 'a>);
+
+/// Per-call time of each function measured in alternation: `rounds` rounds, each timing a batch
+/// of `batch` calls of every function in turn, so that load changes on a shared machine hit all
+/// of them alike (criterion measures one function after the other). Prints, per function, the
+/// minimum over the rounds (the undisturbed figure) and the median, and each minimum relative to
+/// the last function's.
+fn interleaved(fns: &mut [Timed<'_>], rounds: usize, batch: usize) {
+    let mut samples = vec![Vec::with_capacity(rounds); fns.len()];
+    for _ in 0..rounds {
+        for ((_, f), s) in fns.iter_mut().zip(&mut samples) {
+            let start = Instant::now();
+            for _ in 0..batch {
+                f();
+            }
+            s.push(start.elapsed().as_secs_f64() * 1e9 / batch as f64);
+        }
+    }
+    for s in &mut samples {
+        s.sort_by(f64::total_cmp);
+    }
+    let last = samples.last().map_or(f64::NAN, |s| s[0]);
+    for ((name, _), s) in fns.iter().zip(&samples) {
+        eprintln!(
+            "interleaved {name}: min {:.0} ns, median {:.0} ns, min / last min {:.2}",
+            s[0],
+            s[s.len() / 2],
+            s[0] / last
+        );
+    }
 }
 
 fn compile(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
@@ -151,36 +188,110 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
     });
 
     #[cfg(feature = "c-baseline")]
-    {
-        use c_baseline::{CACHE_LEN, N_P, N_R, N_X};
-        let ta = [t];
-        let xa: [f64; N_X] = x.clone().try_into().expect("10 states");
-        let ra: [f64; N_R] = r.clone().try_into().expect("2 inputs");
-        let pa: [f64; N_P] = p.clone().try_into().expect("19 parameters");
-        let mut cache = [0.0; CACHE_LEN];
-        let (mut m, mut f) = ([0.0; N_X * N_X], [0.0; N_X]);
-        c_baseline::sinew_prelude(&ta, &xa, &ra, &pa, &mut cache);
-        g.bench_function("gcc -O2 Sinew C (prelude cached)", |b| {
-            b.iter(|| {
-                c_baseline::sinew_main(&ta, black_box(&xa), &ra, &pa, &cache, &mut m, &mut f);
-                black_box(f[9])
-            })
-        });
-        g.bench_function("gcc -O2 Sinew C (prelude + main)", |b| {
-            b.iter(|| {
-                c_baseline::sinew_prelude(&ta, &xa, &ra, black_box(&pa), &mut cache);
-                c_baseline::sinew_main(&ta, black_box(&xa), &ra, &pa, &cache, &mut m, &mut f);
-                black_box(f[9])
-            })
-        });
-        g.bench_function("gcc -O2 SymPy cse+ccode C", |b| {
-            b.iter(|| {
-                c_baseline::tutorial_sympy(&ta, black_box(&xa), &ra, &pa, &mut m, &mut f);
-                black_box(f[9])
-            })
-        });
-    }
+    eval_c(&mut g, &c_inputs(t, &x, &r, &p));
     g.finish();
+
+    // The same calls again, interleaved; SymPy's C (when linked) last, as the reference.
+    let mut fns: Vec<Timed<'_>> = vec![
+        (
+            "jit evaluator (prelude cached)",
+            Box::new(|| {
+                ev.input_mut(1)[0] = black_box(x[0]);
+                ev.run();
+                black_box(ev.output(1)[9]);
+            }),
+        ),
+        (
+            "jit f64x2 evaluator (two points per call)",
+            Box::new(|| {
+                ev2.input_mut(1)[0][1] = black_box(x[0]);
+                ev2.run();
+                black_box(ev2.output(1)[9][1]);
+            }),
+        ),
+    ];
+    #[cfg(feature = "c-baseline")]
+    {
+        use c_baseline::N_X;
+        let a = c_inputs(t, &x, &r, &p);
+        let b = a.clone();
+        let (mut m1, mut f1, mut m2, mut f2) =
+            ([0.0; N_X * N_X], [0.0; N_X], [0.0; N_X * N_X], [0.0; N_X]);
+        fns.push((
+            "gcc -O2 Sinew C (prelude cached)",
+            Box::new(move || {
+                c_baseline::sinew_main(
+                    &a.t,
+                    black_box(&a.x),
+                    &a.r,
+                    &a.p,
+                    &a.cache,
+                    &mut m1,
+                    &mut f1,
+                );
+                black_box(f1[9]);
+            }),
+        ));
+        fns.push((
+            "gcc -O2 SymPy cse+ccode C",
+            Box::new(move || {
+                c_baseline::tutorial_sympy(&b.t, black_box(&b.x), &b.r, &b.p, &mut m2, &mut f2);
+                black_box(f2[9]);
+            }),
+        ));
+    }
+    interleaved(&mut fns, 2000, 200);
+}
+
+/// The C baselines' fixed-length input arrays, with the cache of Sinew's prelude filled.
+#[cfg(feature = "c-baseline")]
+#[derive(Clone)]
+struct CInputs {
+    t: [f64; 1],
+    x: [f64; c_baseline::N_X],
+    r: [f64; c_baseline::N_R],
+    p: [f64; c_baseline::N_P],
+    cache: [f64; c_baseline::CACHE_LEN],
+}
+
+#[cfg(feature = "c-baseline")]
+fn c_inputs(t: f64, x: &[f64], r: &[f64], p: &[f64]) -> CInputs {
+    let mut a = CInputs {
+        t: [t],
+        x: x.try_into().expect("10 states"),
+        r: r.try_into().expect("2 inputs"),
+        p: p.try_into().expect("19 parameters"),
+        cache: [0.0; c_baseline::CACHE_LEN],
+    };
+    c_baseline::sinew_prelude(&a.t, &a.x, &a.r, &a.p, &mut a.cache);
+    a
+}
+
+/// The gcc -O2 baselines in criterion.
+#[cfg(feature = "c-baseline")]
+fn eval_c(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, a: &CInputs) {
+    use c_baseline::N_X;
+    let mut cache = a.cache;
+    let (mut m, mut f) = ([0.0; N_X * N_X], [0.0; N_X]);
+    g.bench_function("gcc -O2 Sinew C (prelude cached)", |b| {
+        b.iter(|| {
+            c_baseline::sinew_main(&a.t, black_box(&a.x), &a.r, &a.p, &a.cache, &mut m, &mut f);
+            black_box(f[9])
+        })
+    });
+    g.bench_function("gcc -O2 Sinew C (prelude + main)", |b| {
+        b.iter(|| {
+            c_baseline::sinew_prelude(&a.t, &a.x, &a.r, black_box(&a.p), &mut cache);
+            c_baseline::sinew_main(&a.t, black_box(&a.x), &a.r, &a.p, &cache, &mut m, &mut f);
+            black_box(f[9])
+        })
+    });
+    g.bench_function("gcc -O2 SymPy cse+ccode C", |b| {
+        b.iter(|| {
+            c_baseline::tutorial_sympy(&a.t, black_box(&a.x), &a.r, &a.p, &mut m, &mut f);
+            black_box(f[9])
+        })
+    });
 }
 
 fn tutorial_kernel(c: &mut Criterion) {
