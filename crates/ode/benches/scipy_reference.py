@@ -7,8 +7,14 @@ correct digits, scd = -log10(max_i |y_i - ref_i| / (atol/rtol + |ref_i|)))
 as benches/work_precision.rs.
 
 Run: python3 crates/ode/benches/scipy_reference.py   (needs numpy, scipy)
+
+With --write-scd it also writes the scores of SciPy's Radau to
+crates/ode/tests/data/scipy_radau_scd.csv, the reference that
+tests/stiff_accuracy.rs holds RADAU5 and Rodas5P to (no Python at test time).
 """
 
+import os
+import sys
 import time
 
 import numpy as np
@@ -107,6 +113,7 @@ def scd(y, ref, ratio):
 
 
 def main():
+    radau_scd = []
     print("| problem | method | rtol | scd | nfev | njev | nlu | time |")
     print("|---|---|---|---|---|---|---|---|")
     for name, f, jac, t1, y0, ref, ratio in PROBLEMS:
@@ -121,10 +128,22 @@ def main():
                     solve_ivp(f, (0.0, t1), y0, **kw)
                     best = min(best, time.perf_counter() - t0)
                 d = scd(sol.y[:, -1], ref, ratio) if sol.success else float("nan")
+                if method == "Radau":
+                    radau_scd.append((name, rtol, d))
                 print(
                     f"| {name} | scipy {method} | {rtol:.0e} | {d:.2f} | "
                     f"{sol.nfev} | {sol.njev} | {sol.nlu} | {best * 1e3:.1f} ms |"
                 )
+    if "--write-scd" in sys.argv:
+        import scipy
+
+        path = os.path.join(os.path.dirname(__file__), "..", "tests", "data", "scipy_radau_scd.csv")
+        with open(path, "w") as out:
+            out.write(f"# scd of scipy {scipy.__version__} solve_ivp(method='Radau'), exact Jacobian,\n")
+            out.write("# atol = ratio * rtol; written by benches/scipy_reference.py --write-scd\n")
+            out.write("problem,rtol,scd\n")
+            for name, rtol, d in radau_scd:
+                out.write(f"{name},{rtol:.0e},{d:.4f}\n")
 
 
 if __name__ == "__main__":

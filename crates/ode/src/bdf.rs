@@ -3,8 +3,13 @@
 //! `BDF` closely: backward differences rescaled on every step change,
 //! order selection among `k-1, k, k+1` after `k+1` equal steps, simplified
 //! Newton (4 iterations) with a Jacobian refreshed only when Newton fails,
-//! and dense output by the interpolating polynomial. Constant mass
-//! matrices (also singular: index-1 DAEs) enter as `M - c J`.
+//! and dense output by the interpolating polynomial. Mass matrices (also
+//! singular: index-1 DAEs) enter the iteration matrix as `M - c J`. A
+//! state-dependent `M(t, x)` is evaluated at every Newton iterate in the
+//! residual `M(t, y) (psi + d) - c f(t, y)`, so the converged step solves
+//! the BDF equations exactly; the iteration matrix freezes `M` where the
+//! Jacobian was last formed and omits `d(M v)/dx` (simplified Newton: only
+//! the rate of convergence depends on it, and a failure refreshes both).
 
 use crate::error::Error;
 use crate::jacobian::jacobian;
@@ -61,6 +66,8 @@ pub(crate) struct Bdf {
     scale: Vec<f64>,
     jac: Vec<f64>,
     mass: Mass,
+    /// `M(t, y)` at the current Newton iterate (state-dependent mass only).
+    m_iter: Vec<f64>,
     lu: Lu,
     lu_c: f64,
     gamma: [f64; 6],
@@ -108,6 +115,7 @@ impl Bdf {
             scale: v(),
             jac: vec![0.0; n * n],
             mass: Mass::new(n),
+            m_iter: Vec::new(),
             lu: Lu::new(n),
             lu_c: f64::NAN,
             gamma,
@@ -186,7 +194,16 @@ impl Bdf {
             for i in 0..self.n {
                 self.mtmp[i] = self.psi[i] + self.corr[i];
             }
-            self.mass.apply(&self.mtmp, &mut self.rhs);
+            if self.mass.kind() == MassKind::StateDependent {
+                let n = self.n;
+                sys.mass(t_new, &self.y_new, &mut self.m_iter);
+                for i in 0..n {
+                    let row = &self.m_iter[i * n..(i + 1) * n];
+                    self.rhs[i] = row.iter().zip(&self.mtmp).map(|(a, b)| a * b).sum();
+                }
+            } else {
+                self.mass.apply(&self.mtmp, &mut self.rhs);
+            }
             for i in 0..self.n {
                 self.rhs[i] = c * self.f[i] - self.rhs[i];
             }
@@ -228,6 +245,11 @@ impl Stepper for Bdf {
         self.d[0].copy_from_slice(x);
         if segment == 0 {
             self.mass.start(sys, t, x);
+            if self.mass.kind() == MassKind::StateDependent {
+                self.m_iter.resize(self.n * self.n, 0.0);
+            }
+        } else {
+            self.mass.refresh(sys, t, x);
         }
         let rmin = ctx
             .rtol
@@ -342,6 +364,8 @@ impl Stepper for Bdf {
                     &mut self.y_new,
                     &mut self.rhs,
                 )?;
+                // A state-dependent M is frozen with the Jacobian.
+                self.mass.refresh(sys, t_new, &self.y_predict);
                 self.lu_c = f64::NAN;
                 current_jac = true;
             }

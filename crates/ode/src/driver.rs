@@ -7,8 +7,9 @@ use crate::dop853::Dop853;
 use crate::dopri5::Dopri5;
 use crate::error::{Error, Failure};
 use crate::events::{crosses, locate};
-use crate::options::{Method, Options};
+use crate::options::{Method, Options, ToleranceMode};
 use crate::radau5::Radau5;
+use crate::reverse::{Reversed, reversed_options, unreverse_failure, unreverse_solution};
 use crate::rodas::Rodas5P;
 use crate::solution::{EventRecord, Solution, Status};
 use crate::stepper::{Ctx, Stepper};
@@ -44,8 +45,8 @@ pub struct Solver {
     bdf: Option<Box<Bdf>>,
 }
 
-/// Integrate `M(t,x) x' = f(t,x)` from `(t0, x0)` to `t1 > t0` with a
-/// fresh [`Solver`] (see [`Solver::solve`]).
+/// Integrate `M(t,x) x' = f(t,x)` from `(t0, x0)` to `t1 != t0` (forward
+/// or backward) with a fresh [`Solver`] (see [`Solver::solve`]).
 pub fn solve<S: System + ?Sized>(
     sys: &mut S,
     t0: f64,
@@ -82,11 +83,37 @@ impl Solver {
         self.n
     }
 
-    /// Integrate `M(t,x) x' = f(t,x)` from `(t0, x0)` to `t1 > t0`.
+    /// Integrate `M(t,x) x' = f(t,x)` from `(t0, x0)` to `t1 != t0`.
+    ///
+    /// `t1 < t0` integrates backward (by reversing time, see the crate
+    /// docs); `t_eval` must then be decreasing and the output times are
+    /// decreasing.
     ///
     /// On failure the [`Failure`] carries the error, the last accepted time
     /// and state and the output computed up to there.
     pub fn solve<S: System + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        x0: &[f64],
+        options: &Options,
+    ) -> Result<Solution, Failure> {
+        if t1 < t0 {
+            let ro = reversed_options(options);
+            return match self.solve_forward(&mut Reversed(sys), -t0, -t1, x0, &ro) {
+                Ok(mut sol) => {
+                    unreverse_solution(&mut sol);
+                    Ok(sol)
+                }
+                Err(f) => Err(unreverse_failure(f)),
+            };
+        }
+        self.solve_forward(sys, t0, t1, x0, options)
+    }
+
+    /// [`Solver::solve`] for `t1 > t0` (and the input checks).
+    fn solve_forward<S: System + ?Sized>(
         &mut self,
         sys: &mut S,
         t0: f64,
@@ -150,8 +177,8 @@ impl Solver {
         if x0.len() != n {
             return Err(format!("x0 has {} components, system has {n}", x0.len()));
         }
-        if !t0.is_finite() || !t1.is_finite() || t1 <= t0 {
-            return Err(format!("need finite t0 < t1, got t0 = {t0}, t1 = {t1}"));
+        if !t0.is_finite() || !t1.is_finite() || t1 == t0 {
+            return Err(format!("need finite t0 != t1, got t0 = {t0}, t1 = {t1}"));
         }
         if let Some(i) = x0.iter().position(|v| !v.is_finite()) {
             return Err(format!("x0[{i}] is not finite"));
@@ -167,6 +194,11 @@ impl Solver {
         {
             return Err("rtol and atol are both zero for some component".into());
         }
+        let factor = o.tolerance_mode.factor(o.method);
+        for (r, a) in self.scratch.rtol.iter_mut().zip(&mut self.scratch.atol) {
+            *r *= factor;
+            *a *= factor;
+        }
         if let Some(h0) = o.h0
             && !(h0 > 0.0 && h0.is_finite())
         {
@@ -176,11 +208,11 @@ impl Solver {
             return Err(format!("h_max must be positive, got {}", o.h_max));
         }
         if let Some(te) = &o.t_eval {
-            if te.iter().any(|t| !(t0..=t1).contains(t)) {
-                return Err("t_eval points must lie within [t0, t1]".into());
+            if let Some(i) = te.iter().position(|t| !(t0..=t1).contains(t)) {
+                return Err(format!("t_eval[{i}] is outside the time span"));
             }
             if te.windows(2).any(|w| w[1] < w[0]) {
-                return Err("t_eval must be sorted".into());
+                return Err("t_eval must be sorted in the direction of integration".into());
             }
         }
         if o.tstops.iter().any(|t| t.is_nan()) {
@@ -192,13 +224,12 @@ impl Solver {
                 o.method
             ));
         }
-        if matches!(o.method, Method::Rodas5P | Method::Bdf)
-            && sys.mass_kind() == MassKind::StateDependent
-        {
-            return Err(format!(
-                "{:?} supports constant mass matrices only; use Radau5 for M(t, x)",
-                o.method
-            ));
+        if o.method == Method::Rodas5P && sys.mass_kind() == MassKind::StateDependent {
+            return Err(
+                "Rodas5P supports constant mass matrices only (a Rosenbrock method \
+                 needs d(M v)/dx in its matrix); use Radau5 or Bdf for M(t, x)"
+                    .into(),
+            );
         }
         Ok(())
     }
@@ -229,6 +260,7 @@ fn run<S: System + ?Sized, M: Stepper>(
     let mut ctx = Ctx {
         rtol: &sc.rtol,
         atol: &sc.atol,
+        hairer_radau: o.tolerance_mode == ToleranceMode::Hairer,
         h0: o.h0,
         h_max: o.h_max,
         max_steps: o.max_steps,

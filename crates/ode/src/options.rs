@@ -26,6 +26,68 @@ impl Method {
     }
 }
 
+/// How a method turns the user's `rtol`/`atol` into the target its local
+/// error estimate is held to.
+///
+/// Every method estimates the local error of a step and accepts the step
+/// when the RMS of `err_i / (atol_i + rtol_i |x_i|)` is at most 1. The
+/// estimators differ in how much *global* accuracy that buys: RADAU5 and
+/// Rodas5P estimate the error of a lower-order companion solution but
+/// advance the higher-order one (local extrapolation), so they deliver more
+/// digits than `rtol` promises; BDF estimates the error of the solution it
+/// advances, and the errors of its many short steps accumulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ToleranceMode {
+    /// Default. The implicit methods scale both tolerances by a fixed,
+    /// measured factor per method (see [`ToleranceMode::factor`]) so that
+    /// at equal `rtol` RADAU5 and Rodas5P deliver at least the significant
+    /// digits of SciPy's `Radau` on the Test Set problems HIRES, ROBER and
+    /// VDPOL (the crate's work-precision table). BDF and the explicit
+    /// methods use the tolerances as given (factor 1).
+    #[default]
+    Calibrated,
+    /// The tolerances are the local error target of every method, as given
+    /// (SciPy's interpretation; [`Method::Bdf`] then follows SciPy's `BDF`
+    /// step for step).
+    Local,
+    /// As [`ToleranceMode::Local`], except that RADAU5 applies Hairer's
+    /// transformation `rtol' = 0.1 rtol^(2/3)`, `atol' = rtol' atol / rtol`
+    /// (Hairer & Wanner II, §IV.8: looser than `rtol` below `1e-3`, tighter
+    /// above). Other methods are unaffected.
+    Hairer,
+}
+
+impl ToleranceMode {
+    /// The factor by which `method` multiplies both `rtol` and `atol` in
+    /// this mode (RADAU5's `Hairer` transformation is not a plain factor and
+    /// is applied by the method itself; this returns 1 for it).
+    ///
+    /// Calibrated factors were measured (`benches/work_precision.rs` and
+    /// `benches/scipy_reference.py`, results in the crate docs) as the
+    /// largest of `1, 0.5, 10^-k` meeting the digit target on HIRES, ROBER
+    /// and VDPOL at rtol `1e-6` and `1e-8`: RADAU5 `0.5` (as given it falls
+    /// 0.05 digit short of SciPy on VDPOL at `1e-8`), Rodas5P `1e-3` (VDPOL
+    /// needs it; HIRES and ROBER alone would need `1e-1`). BDF keeps `1`:
+    /// it cannot reach SciPy Radau's digits on ROBER and VDPOL at any factor
+    /// that keeps it robust (with `1e-2` it failed with a collapsing step
+    /// on the ROBER DAE, with `1e-3` on VDPOL at rtol `1e-8`).
+    pub fn factor(self, method: Method) -> f64 {
+        match (self, method) {
+            (ToleranceMode::Calibrated, Method::Radau5) => RADAU5_FACTOR,
+            (ToleranceMode::Calibrated, Method::Rodas5P) => RODAS5P_FACTOR,
+            (ToleranceMode::Calibrated, Method::Bdf) => BDF_FACTOR,
+            _ => 1.0,
+        }
+    }
+}
+
+/// Calibrated tolerance factor of RADAU5 (see [`ToleranceMode::factor`]).
+const RADAU5_FACTOR: f64 = 0.5;
+/// Calibrated tolerance factor of Rodas5P (see [`ToleranceMode::factor`]).
+const RODAS5P_FACTOR: f64 = 1e-3;
+/// Calibrated tolerance factor of BDF (see [`ToleranceMode::factor`]).
+const BDF_FACTOR: f64 = 1.0;
+
 /// A tolerance, either one value for all components or one per component.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Tolerance {
@@ -159,11 +221,14 @@ pub struct Options {
     pub method: Method,
     /// Relative tolerance (default `1e-6`). May be 0 for a component with a
     /// positive `atol` (pure absolute control). Error norms are Hairer's RMS
-    /// of `err_i / (atol_i + rtol_i |x_i|)`; RADAU5 transforms the pair as
-    /// Hairer does (`rtol' = 0.1 rtol^(2/3)`, `atol' = rtol' atol / rtol`).
+    /// of `err_i / (atol_i + rtol_i |x_i|)`; how each method interprets the
+    /// pair is set by [`Options::tolerance_mode`].
     pub rtol: Tolerance,
     /// Absolute tolerance (default `1e-9`).
     pub atol: Tolerance,
+    /// How `rtol`/`atol` map to each method's local error target (default
+    /// [`ToleranceMode::Calibrated`]).
+    pub tolerance_mode: ToleranceMode,
     /// Initial step size; `None` lets the method choose (Hairer's `hinit`
     /// for identity mass matrices, `1e-6` otherwise). Used again at every
     /// segment start.
@@ -173,16 +238,17 @@ pub struct Options {
     /// Maximum number of step attempts, accepted plus rejected, over the
     /// whole integration (default `100_000`).
     pub max_steps: usize,
-    /// Output times (sorted, within `[t0, t1]`). Computed by dense output,
+    /// Output times (sorted in the direction of integration, within the
+    /// span). Computed by dense output,
     /// never by shortening steps. When `None`, every accepted step is output.
     pub t_eval: Option<Vec<f64>>,
     /// Also output every accepted step when `t_eval` is given (merged in
     /// time order).
     pub every_step: bool,
-    /// Times strictly inside `(t0, t1)` at which the solver stops exactly and
+    /// Times strictly inside the span at which the solver stops exactly and
     /// restarts (fresh first stage, initial step and Jacobian). They split
     /// the span into segments, announced by [`crate::System::enter_segment`].
-    /// Need not be sorted; values outside `(t0, t1)` are ignored.
+    /// Need not be sorted; values outside the span are ignored.
     pub tstops: Vec<f64>,
     /// Event (root) functions; reported with their index in this vector.
     pub events: Vec<Event>,
@@ -201,6 +267,7 @@ impl Options {
             method,
             rtol: Tolerance::Scalar(1e-6),
             atol: Tolerance::Scalar(1e-9),
+            tolerance_mode: ToleranceMode::default(),
             h0: None,
             h_max: f64::INFINITY,
             max_steps: 100_000,
@@ -220,6 +287,12 @@ impl Options {
     /// Set the absolute tolerance.
     pub fn atol(mut self, atol: impl Into<Tolerance>) -> Self {
         self.atol = atol.into();
+        self
+    }
+
+    /// Set how the tolerances are interpreted (see [`ToleranceMode`]).
+    pub fn tolerance_mode(mut self, mode: ToleranceMode) -> Self {
+        self.tolerance_mode = mode;
         self
     }
 

@@ -415,23 +415,32 @@ impl Stepper for Radau5 {
             self.mass.refresh(sys, t, x);
         }
         // Hairer's tolerance transformation for RADAU5 (rtol' = 0.1 rtol^(2/3),
-        // atol' = rtol' atol / rtol); a component with rtol = 0 keeps its
-        // absolute tolerance untransformed.
+        // atol' = rtol' atol / rtol) when asked for; a component with
+        // rtol = 0 keeps its absolute tolerance untransformed. Otherwise the
+        // tolerances are the local error target as given (SciPy's Radau).
         let mut rmin = f64::INFINITY;
         for i in 0..self.n {
             let r = ctx.rtol[i];
-            if r > 0.0 {
+            if r > 0.0 && ctx.hairer_radau {
                 let r = r.max(10.0 * f64::EPSILON);
                 self.rtol[i] = 0.1 * r.powf(2.0 / 3.0);
                 self.atol[i] = self.rtol[i] * (ctx.atol[i] / r);
-                rmin = rmin.min(self.rtol[i]);
             } else {
-                self.rtol[i] = 0.0;
+                // As SciPy: below 100 eps the Newton tolerance
+                // 10 eps / rtol would exceed 0.1 and no step would be solved.
+                self.rtol[i] = if r > 0.0 {
+                    r.max(100.0 * f64::EPSILON)
+                } else {
+                    0.0
+                };
                 self.atol[i] = ctx.atol[i];
+            }
+            if self.rtol[i] > 0.0 {
+                rmin = rmin.min(self.rtol[i]);
             }
         }
         if !rmin.is_finite() {
-            rmin = 0.1 * 1e-6f64.powf(2.0 / 3.0);
+            rmin = 1e-6;
         }
         self.fnewt = (10.0 * f64::EPSILON / rmin).max(0.03f64.min(rmin.sqrt()));
         self.update_scal();

@@ -49,7 +49,8 @@ pub struct EventRecord {
 pub struct Solution {
     /// System dimension.
     pub n: usize,
-    /// Output times, increasing.
+    /// Output times, in the direction of integration (increasing, or
+    /// decreasing for a backward integration).
     pub t: Vec<f64>,
     /// Output states, flat row-major (`t.len() * n` values).
     pub x: Vec<f64>,

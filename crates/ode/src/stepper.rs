@@ -11,6 +11,9 @@ pub(crate) struct Ctx<'a> {
     pub(crate) rtol: &'a [f64],
     /// Absolute tolerance per component.
     pub(crate) atol: &'a [f64],
+    /// RADAU5 applies Hairer's tolerance transformation
+    /// ([`crate::ToleranceMode::Hairer`]).
+    pub(crate) hairer_radau: bool,
     /// User initial step (used at every segment start).
     pub(crate) h0: Option<f64>,
     /// Largest step.

@@ -116,6 +116,7 @@ fn tolerance_proportionality() {
         Method::Dop853,
         Method::Radau5,
         Method::Rodas5P,
+        Method::Bdf,
     ] {
         let err = |rtol: f64| {
             let mut s = FnSystem::new(2, |_t, x: &[f64], dx: &mut [f64]| {

@@ -43,13 +43,16 @@ fn analytic_index1_dae_constant_and_state_dependent_mass() {
         })
         .with_constant_mass(vec![1.0, 0.0, 0.0, 0.0]);
         let mut sols = vec![solve(&mut constant, 0.0, 5.0, &[1.0, 0.0], &o).unwrap()];
-        if m == Method::Radau5 {
-            sols.push(solve(&mut StateMass, 0.0, 5.0, &[1.0, 0.0], &o).unwrap());
-        } else {
-            // Rosenbrock methods need M constant (a state-dependent M would
-            // need its derivative in the Jacobian): refused, not run at order 1.
+        if m == Method::Rodas5P {
+            // A Rosenbrock method would need d(M v)/dx in its matrix for a
+            // state-dependent M: refused, not run at reduced order.
             let f = solve(&mut StateMass, 0.0, 5.0, &[1.0, 0.0], &o).unwrap_err();
-            assert!(matches!(f.error, Error::BadInput { .. }), "{m:?}");
+            match f.error {
+                Error::BadInput { what } => assert!(what.contains("Rodas5P"), "{what}"),
+                e => panic!("{m:?}: {e:?}"),
+            }
+        } else {
+            sols.push(solve(&mut StateMass, 0.0, 5.0, &[1.0, 0.0], &o).unwrap());
         }
         for (k, sol) in sols.iter().enumerate() {
             let mut worst = 0.0f64;

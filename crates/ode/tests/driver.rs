@@ -261,7 +261,8 @@ fn bad_input_is_reported() {
     let mut sys = FnSystem::new(1, |_t, x: &[f64], dx: &mut [f64]| dx[0] = -x[0]);
     let o = Options::new(Method::Dopri5);
     for (t0, t1, x0) in [
-        (1.0, 0.0, vec![1.0]),
+        (1.0, 1.0, vec![1.0]),
+        (0.0, f64::NAN, vec![1.0]),
         (0.0, 1.0, vec![1.0, 2.0]),
         (0.0, 1.0, vec![f64::NAN]),
     ] {

@@ -66,31 +66,31 @@ fn check(method: Method, case: &Case, margins: [f64; 3]) {
 // Margins (digits below the promised -log10(rtol), for rtol 1e-4, 1e-6,
 // 1e-8): measured scd (printed by `MEASURE=1 cargo test --test
 // stiff_accuracy -- --nocapture`) minus 0.5 digit of slack against
-// floating-point differences between platforms, floored at zero. Measured:
-//   Radau5  HIRES 5.07 6.47 7.52 | VDPOL 5.47 6.76 9.00 | ROBER 5.42 7.72 9.57
-//   Rodas5P HIRES 3.97 6.73 9.11 | VDPOL 4.69 6.47 8.25 | ROBER 5.09 6.61 8.43
+// floating-point differences between platforms, floored at zero. Measured
+// with the default `ToleranceMode::Calibrated`:
+//   Radau5  HIRES 6.11 7.18 9.51 | VDPOL 7.04 8.90 11.30 | ROBER 6.53 9.50 11.75
+//   Rodas5P HIRES 7.70 10.11 12.05 | VDPOL 7.27 9.25 11.18 | ROBER 7.50 9.38 11.33
 //   Bdf     HIRES 3.03 5.08 7.32 | VDPOL 3.29 5.00 7.15 | ROBER 3.64 5.25 6.90
-// BDF is one to one and a half digits short everywhere, exactly as SciPy's
-// BDF that it follows (same digits and function counts within 1%, see the
-// crate docs): its local error estimate controls the error of one step of a
-// multistep recursion whose errors accumulate.
-// RADAU5 on HIRES at 1e-8 falls half a digit short: its internal
-// tolerance transformation rtol' = 0.1 rtol^(2/3) asks for less than rtol
-// at tight tolerances (by design, Hairer & Wanner IV.8). Rodas5P at
-// 1e-4 on HIRES is similarly short on the fast transient.
+// RADAU5 and Rodas5P now exceed the promise everywhere (margins 0; they
+// were 1.0 and 0.6 before the tolerances were calibrated). BDF is one to
+// one and a half digits short everywhere, exactly as SciPy's BDF that it
+// follows (same digits and function counts within 1%, see the crate docs):
+// its local error estimate controls the error of one step of a multistep
+// recursion whose errors accumulate, and tightening its tolerances makes
+// it fail at tight tolerances (see `ToleranceMode::factor`).
 
 #[test]
 fn radau5_test_set() {
-    check(Method::Radau5, &HIRES, [0.0, 0.0, 1.0]);
+    check(Method::Radau5, &HIRES, [0.0, 0.0, 0.0]);
     check(Method::Radau5, &VDPOL, [0.0, 0.0, 0.0]);
     check(Method::Radau5, &ROBER, [0.0, 0.0, 0.0]);
 }
 
 #[test]
 fn rodas5p_test_set() {
-    check(Method::Rodas5P, &HIRES, [0.6, 0.0, 0.0]);
-    check(Method::Rodas5P, &VDPOL, [0.0, 0.1, 0.3]);
-    check(Method::Rodas5P, &ROBER, [0.0, 0.0, 0.1]);
+    check(Method::Rodas5P, &HIRES, [0.0, 0.0, 0.0]);
+    check(Method::Rodas5P, &VDPOL, [0.0, 0.0, 0.0]);
+    check(Method::Rodas5P, &ROBER, [0.0, 0.0, 0.0]);
 }
 
 #[test]
@@ -98,4 +98,43 @@ fn bdf_test_set() {
     check(Method::Bdf, &HIRES, [1.5, 1.5, 1.2]);
     check(Method::Bdf, &VDPOL, [1.3, 1.5, 1.4]);
     check(Method::Bdf, &ROBER, [0.9, 1.3, 1.6]);
+}
+
+/// SciPy's Radau scores on the same problems and tolerances, written by
+/// `benches/scipy_reference.py --write-scd` (problem, rtol, scd).
+const SCIPY_RADAU_SCD: &str = include_str!("data/scipy_radau_scd.csv");
+
+#[test]
+fn radau5_and_rodas5p_reach_scipy_radau_digits() {
+    let mut rows = 0;
+    for line in SCIPY_RADAU_SCD.lines() {
+        if line.starts_with('#') || line.starts_with("problem") || line.is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        let case = match f[0] {
+            "hires" => &HIRES,
+            "vdpol" => &VDPOL,
+            _ => &ROBER,
+        };
+        let rtol: f64 = f[1].parse().unwrap();
+        let scipy: f64 = f[2].parse().unwrap();
+        rows += 1;
+        for method in [Method::Radau5, Method::Rodas5P] {
+            let (d, _) = run(case, method, rtol);
+            println!(
+                "{} {method:?} rtol {rtol:e}: scd {d:.2} vs SciPy Radau {scipy:.2}",
+                case.name
+            );
+            // 0.05 digit of slack for floating-point differences between
+            // platforms; the smallest measured lead is 0.02 digit (RADAU5,
+            // HIRES, rtol 1e-6), all others at least 0.2.
+            assert!(
+                d >= scipy - 0.05,
+                "{} {method:?} rtol {rtol}: scd {d} < SciPy Radau {scipy}",
+                case.name
+            );
+        }
+    }
+    assert_eq!(rows, 6, "three problems at rtol 1e-6 and 1e-8");
 }
