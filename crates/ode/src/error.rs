@@ -13,7 +13,8 @@ pub enum Error {
     StepSizeTooSmall {
         /// Time of the last accepted step.
         t: f64,
-        /// The step size that was about to be tried.
+        /// The step size that was about to be tried (negative when
+        /// integrating backward).
         h: f64,
     },
     /// More than `Options::max_steps` step attempts (accepted plus rejected).
@@ -30,7 +31,7 @@ pub enum Error {
     ConvergenceFailure {
         /// Time of the last accepted step.
         t: f64,
-        /// The last step size tried.
+        /// The last step size tried (negative when integrating backward).
         h: f64,
     },
     /// `System::rhs` (or `System::jacobian`, reported by row) produced a
