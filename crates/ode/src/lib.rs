@@ -142,62 +142,67 @@
 //! run with `atol = ratio * rtol`, ratio 1e-4 (HIRES), 1 (VDPOL), 1e-10
 //! (ROBER), exact Jacobians, the default [`ToleranceMode::Calibrated`].
 //! Measured in one session, side by side, on the project's 2-core Xeon VM
-//! shared with other builds (`uptime` load average 8.5 during the Rust run,
-//! 9.4 during the SciPy run, so both carry the same contention): times by
-//! `cargo bench -p sinew-ode --bench work_precision` (criterion, median of
-//! 10 samples), then SciPy 1.17.1 figures by `python3
-//! crates/ode/benches/scipy_reference.py` (best of 3, exact Jacobians, same
-//! tolerances). The last column is SciPy Radau's time divided by ours (the
-//! target is at least 20).
+//! shared with other engineers' builds (`uptime` load average 5.7 at the
+//! start of the Rust run, 5.1 at its end and 4.8 at the end of the SciPy
+//! run): times by `cargo bench -p sinew-ode --bench work_precision`
+//! (criterion, median of 10 samples), immediately followed by SciPy 1.17.1
+//! figures from `python3 crates/ode/benches/scipy_reference.py` (best of 3,
+//! exact Jacobians, same tolerances). The last column is SciPy Radau's
+//! time divided by ours (the target is at least 20). Under this shared
+//! load single timings vary by 10–20% between runs.
 //!
 //! | problem | method | rtol | scd | steps | nfev | njev | nlu | time | SciPy Radau time / time |
 //! |---|---|---|---|---|---|---|---|---|---|
-//! | HIRES | Radau5 | 1e-6 | 7.18 | 228 | 2006 | 131 | 324 | 719 µs | 161 |
-//! | HIRES | Radau5 | 1e-8 | 9.51 | 722 | 5776 | 294 | 726 | 2.62 ms | 148 |
-//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 6.42 ms | 18 |
-//! | HIRES | Rodas5P | 1e-8 | 12.05 | 5304 | 47766 | 5304 | 5308 | 17.6 ms | 22 |
-//! | HIRES | Bdf | 1e-6 | 5.08 | 320 | 912 | 26 | 107 | 540 µs | 215 |
-//! | HIRES | Bdf | 1e-8 | 7.32 | 663 | 1962 | 32 | 174 | 1.42 ms | 274 |
-//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 116 ms | |
-//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 389 ms | |
-//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 58 ms | |
-//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 227 ms | |
-//! | ROBER | Radau5 | 1e-6 | 9.50 | 612 | 4586 | 373 | 792 | 1.20 ms | 247 |
-//! | ROBER | Radau5 | 1e-8 | 11.75 | 1924 | 14439 | 604 | 1328 | 3.19 ms | 261 |
-//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 3.91 ms | 75 |
-//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4865 | 43913 | 4865 | 4883 | 14.4 ms | 58 |
-//! | ROBER | Bdf | 1e-6 | 5.25 | 888 | 2543 | 18 | 228 | 1.46 ms | 202 |
-//! | ROBER | Bdf | 1e-8 | 6.90 | 1737 | 5370 | 25 | 374 | 2.54 ms | 327 |
-//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 295 ms | |
-//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 833 ms | |
-//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 264 ms | |
-//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 625 ms | |
-//! | VDPOL | Radau5 | 1e-6 | 8.90 | 1024 | 8092 | 475 | 1656 | 2.03 ms | 264 |
-//! | VDPOL | Radau5 | 1e-8 | 11.30 | 3275 | 24999 | 748 | 4926 | 4.72 ms | 306 |
-//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 9.52 ms | 56 |
-//! | VDPOL | Rodas5P | 1e-8 | 11.18 | 13333 | 120083 | 13333 | 13345 | 31.1 ms | 47 |
-//! | VDPOL | Bdf | 1e-6 | 5.00 | 1201 | 3760 | 63 | 318 | 1.23 ms | 435 |
-//! | VDPOL | Bdf | 1e-8 | 7.15 | 2683 | 8350 | 87 | 572 | 3.10 ms | 467 |
-//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 535 ms | |
-//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 1445 ms | |
-//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 403 ms | |
-//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 978 ms | |
+//! | HIRES | Radau5 | 1e-6 | 7.59 | 259 | 2268 | 145 | 354 | 879 µs | 92 |
+//! | HIRES | Radau5 | 1e-8 | 9.92 | 820 | 6519 | 323 | 804 | 2.42 ms | 92 |
+//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 5.08 ms | 16 |
+//! | HIRES | Rodas5P | 1e-8 | 12.05 | 5304 | 47766 | 5304 | 5308 | 20.3 ms | 11 |
+//! | HIRES | Bdf | 1e-6 | 5.08 | 320 | 912 | 26 | 107 | 452 µs | 178 |
+//! | HIRES | Bdf | 1e-8 | 7.32 | 663 | 1962 | 32 | 174 | 706 µs | 316 |
+//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 81 ms | |
+//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 223 ms | |
+//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 76 ms | |
+//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 132 ms | |
+//! | ROBER | Radau5 | 1e-6 | 9.88 | 691 | 5184 | 410 | 870 | 663 µs | 226 |
+//! | ROBER | Radau5 | 1e-8 | 11.90 | 2194 | 16461 | 651 | 1438 | 1.80 ms | 285 |
+//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 1.39 ms | 108 |
+//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4865 | 43913 | 4865 | 4883 | 6.62 ms | 78 |
+//! | ROBER | Bdf | 1e-6 | 5.25 | 888 | 2543 | 18 | 228 | 632 µs | 237 |
+//! | ROBER | Bdf | 1e-8 | 6.90 | 1737 | 5370 | 25 | 374 | 1.51 ms | 341 |
+//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 150 ms | |
+//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 515 ms | |
+//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 134 ms | |
+//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 350 ms | |
+//! | VDPOL | Radau5 | 1e-6 | 9.10 | 1164 | 9123 | 476 | 1858 | 1.50 ms | 220 |
+//! | VDPOL | Radau5 | 1e-8 | 11.51 | 3731 | 28578 | 806 | 5556 | 5.34 ms | 179 |
+//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 6.38 ms | 52 |
+//! | VDPOL | Rodas5P | 1e-8 | 11.18 | 13333 | 120083 | 13333 | 13345 | 17.5 ms | 55 |
+//! | VDPOL | Bdf | 1e-6 | 5.00 | 1201 | 3760 | 63 | 318 | 706 µs | 466 |
+//! | VDPOL | Bdf | 1e-8 | 7.15 | 2683 | 8350 | 87 | 572 | 1.53 ms | 624 |
+//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 329 ms | |
+//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 956 ms | |
+//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 221 ms | |
+//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 456 ms | |
 //!
 //! Against the target (at equal rtol at least SciPy Radau's digits
 //! in at most 1/20 of its time): **RADAU5** meets it in all six cases
-//! (digits 0.02–1.8 above SciPy, 148–306x faster). **Rodas5P** meets the
-//! digits everywhere (its calibration factor `1e-3` is set by VDPOL; it is
-//! 1–3 digits above SciPy elsewhere) and the time in five of six cases;
-//! HIRES at rtol 1e-6 is 18x, short of 20x. **BDF does not meet the digit
-//! target** on any case (1.5–4 digits short; it follows SciPy's BDF, same
-//! digits and function counts within 1%): a multistep method without local
-//! extrapolation delivers about `-log10(rtol) - 1` digits, and tighter
-//! internal tolerances (factor `1e-2`, `1e-3`) made it fail with
-//! `StepSizeTooSmall` on VDPOL at 1e-11 and on the ROBER DAE, so it is left
-//! uncalibrated. SciPy's times are dominated by Python overhead per
-//! evaluation. For our models (stiff, 10–200 states, exact Jacobians from
-//! the JIT) RADAU5 is the best of the three: fewest steps per digit,
-//! Jacobian and LU reuse.
+//! (0.4–2.2 digits above SciPy, 92–285x faster). **Rodas5P** meets the
+//! digits everywhere (its factor `1e-3` is set by VDPOL, where it leads by
+//! 0.2–0.7 digit; elsewhere it is 1–3 digits above SciPy) and the time on
+//! ROBER and VDPOL (52–108x), but **not on HIRES** (16x at 1e-6, 11x at
+//! 1e-8 in this run; 18x and 22x in an earlier run of the same Rodas5P code
+//! under heavier load): the VDPOL-driven factor buys HIRES 3 digits more
+//! than needed at 9 function evaluations, a Jacobian and an LU per step.
+//! **BDF does not meet the digit target** on any case (1.5–4 digits
+//! short; it follows SciPy's BDF, same digits and function counts within
+//! 1%): a multistep method without local extrapolation delivers about
+//! `-log10(rtol) - 1` digits, and tighter internal tolerances (factor
+//! `1e-2`, `1e-3`) made it fail with `StepSizeTooSmall` on the ROBER DAE
+//! and on VDPOL at 1e-11 (SciPy's BDF fails there too, at the same time
+//! t = 1.6143), so it is left uncalibrated. SciPy's times are dominated by
+//! Python overhead per evaluation. For our models (stiff, 10–200 states,
+//! exact Jacobians from the JIT) RADAU5 serves best: fewest steps per
+//! digit, with Jacobian and LU reuse.
 //!
 //! With [`ToleranceMode::Hairer`] RADAU5 reproduces Hairer's code (fewer
 //! digits at tight rtol: HIRES 7.52 at 1e-8); with [`ToleranceMode::Local`]

@@ -64,10 +64,13 @@ impl ToleranceMode {
     ///
     /// Calibrated factors were measured (`benches/work_precision.rs` and
     /// `benches/scipy_reference.py`, results in the crate docs) as the
-    /// largest of `1, 0.5, 10^-k` meeting the digit target on HIRES, ROBER
-    /// and VDPOL at rtol `1e-6` and `1e-8`: RADAU5 `0.5` (as given it falls
-    /// 0.05 digit short of SciPy on VDPOL at `1e-8`), Rodas5P `1e-3` (VDPOL
-    /// needs it; HIRES and ROBER alone would need `1e-1`). BDF keeps `1`:
+    /// largest of `1, 0.5, 0.3, 10^-k` meeting the digit target with a lead
+    /// of at least 0.2 digit (room for floating-point differences between
+    /// platforms) on HIRES, ROBER and VDPOL at rtol `1e-6` and `1e-8`:
+    /// RADAU5 `0.3` (as given it falls 0.05 digit short of SciPy on VDPOL
+    /// at `1e-8`; `0.5` leads by only 0.02 on HIRES at `1e-6`), Rodas5P
+    /// `1e-3` (VDPOL needs it; HIRES and ROBER alone would need `1e-1`).
+    /// BDF keeps `1`:
     /// it cannot reach SciPy Radau's digits on ROBER and VDPOL at any factor
     /// that keeps it robust (with `1e-2` it failed with a collapsing step
     /// on the ROBER DAE, with `1e-3` on VDPOL at rtol `1e-8`).
@@ -82,7 +85,7 @@ impl ToleranceMode {
 }
 
 /// Calibrated tolerance factor of RADAU5 (see [`ToleranceMode::factor`]).
-const RADAU5_FACTOR: f64 = 0.5;
+const RADAU5_FACTOR: f64 = 0.3;
 /// Calibrated tolerance factor of Rodas5P (see [`ToleranceMode::factor`]).
 const RODAS5P_FACTOR: f64 = 1e-3;
 /// Calibrated tolerance factor of BDF (see [`ToleranceMode::factor`]).

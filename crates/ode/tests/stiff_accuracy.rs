@@ -68,7 +68,7 @@ fn check(method: Method, case: &Case, margins: [f64; 3]) {
 // stiff_accuracy -- --nocapture`) minus 0.5 digit of slack against
 // floating-point differences between platforms, floored at zero. Measured
 // with the default `ToleranceMode::Calibrated`:
-//   Radau5  HIRES 6.11 7.18 9.51 | VDPOL 7.04 8.90 11.30 | ROBER 6.53 9.50 11.75
+//   Radau5  HIRES 5.37 7.59 9.92 | VDPOL 6.68 9.10 11.51 | ROBER 6.93 9.88 11.90
 //   Rodas5P HIRES 7.70 10.11 12.05 | VDPOL 7.27 9.25 11.18 | ROBER 7.50 9.38 11.33
 //   Bdf     HIRES 3.03 5.08 7.32 | VDPOL 3.29 5.00 7.15 | ROBER 3.64 5.25 6.90
 // RADAU5 and Rodas5P now exceed the promise everywhere (margins 0; they
@@ -126,11 +126,11 @@ fn radau5_and_rodas5p_reach_scipy_radau_digits() {
                 "{} {method:?} rtol {rtol:e}: scd {d:.2} vs SciPy Radau {scipy:.2}",
                 case.name
             );
-            // 0.05 digit of slack for floating-point differences between
-            // platforms; the smallest measured lead is 0.02 digit (RADAU5,
-            // HIRES, rtol 1e-6), all others at least 0.2.
+            // No slack: the calibration (`ToleranceMode::factor`) leaves a
+            // measured lead of at least 0.2 digit (Rodas5P, VDPOL, 1e-8),
+            // room for floating-point differences between platforms.
             assert!(
-                d >= scipy - 0.05,
+                d >= scipy,
                 "{} {method:?} rtol {rtol}: scd {d} < SciPy Radau {scipy}",
                 case.name
             );
