@@ -6,15 +6,9 @@ use crate::passes::dce;
 use crate::rewrite::Builder;
 use crate::spec::CACHE_NAME;
 
-/// Splits `f` into prelude and main. With `enabled == false` the prelude is empty and the cache has
-/// length 0.
-///
-/// A value is *parameter-only* if it is a constant, a load from a constant array, or computed from
-/// parameter-only values. Parameter-only values other than constants and loads that the main
-/// function needs (an operand of a varying value, or an output) get a cache slot, in value order.
-pub(crate) fn hoist(f: &Function, enabled: bool) -> Ir {
-    let n = f.insts.len();
-    let mut param_only = vec![false; n];
+/// Which values of `f` are *parameter-only* (see [`hoist`]); all false when hoisting is disabled.
+pub(crate) fn param_only(f: &Function, enabled: bool) -> Vec<bool> {
+    let mut param_only = vec![false; f.insts.len()];
     if enabled {
         for (i, inst) in f.insts.iter().enumerate() {
             param_only[i] = match *inst {
@@ -28,6 +22,18 @@ pub(crate) fn hoist(f: &Function, enabled: bool) -> Ir {
             };
         }
     }
+    param_only
+}
+
+/// Splits `f` into prelude and main. With `enabled == false` the prelude is empty and the cache has
+/// length 0.
+///
+/// A value is *parameter-only* if it is a constant, a load from a constant array, or computed from
+/// parameter-only values. Parameter-only values other than constants and loads that the main
+/// function needs (an operand of a varying value, or an output) get a cache slot, in value order.
+pub(crate) fn hoist(f: &Function, enabled: bool) -> Ir {
+    let n = f.insts.len();
+    let param_only = param_only(f, enabled);
     let cacheable =
         |i: usize| param_only[i] && !matches!(f.insts[i], Inst::Const(_) | Inst::Load { .. });
     let mut needed = vec![false; n];

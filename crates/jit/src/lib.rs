@@ -74,6 +74,7 @@
 mod codegen;
 mod emit_c;
 mod error;
+mod factor;
 mod hoist;
 mod interp;
 mod ir;

@@ -4,6 +4,7 @@
 use sinew_sym::{Arena, Expr, Func, Func2, FxHashMap, Node, Number};
 
 use crate::error::{JitError, Result};
+use crate::factor::factor_products;
 use crate::hoist::hoist;
 use crate::ir::{ArrayDecl, Function, Ir, Value};
 use crate::op::{BinaryOp, MathFn, MathFn2, UnaryOp};
@@ -20,11 +21,19 @@ pub struct LowerOptions {
     /// Move values that depend only on constant arrays into the prelude (default true). When false,
     /// the prelude is empty and the main function computes everything.
     pub hoist: bool,
+    /// Compute sub-products shared by several products once (default true; see
+    /// the `factor` module). Reassociates products, so results may differ from the
+    /// symbolic interpreter's left-to-right products by a few ulps; false keeps every product in
+    /// the symbolic factor order (bit-identical to [`sinew_sym::Arena::eval_many`]).
+    pub factor: bool,
 }
 
 impl Default for LowerOptions {
     fn default() -> Self {
-        LowerOptions { hoist: true }
+        LowerOptions {
+            hoist: true,
+            factor: true,
+        }
     }
 }
 
@@ -41,7 +50,7 @@ impl Ir {
 }
 
 /// Lowers a spec to IR: DAG → instructions with CSE and local rewrites, dead values removed,
-/// unabsorbed negations folded into constant factors, `sin`/`cos` pairs merged into `sincos`, then
+/// shared sub-products extracted ([`LowerOptions::factor`]), unabsorbed negations folded into constant factors, `sin`/`cos` pairs merged into `sincos`, then
 /// parameter hoisting, and a demand-driven schedule (see `passes::schedule`).
 ///
 /// Powers follow [`sinew_sym::pow_f64`]: `x^(1/2) → sqrt x`, `x^(-1/2) → 1/sqrt x`, integer `x^n` →
@@ -94,7 +103,11 @@ pub fn lower(arena: &Arena, spec: &KernelSpec, options: &LowerOptions) -> Result
         insts: b.finish(),
         results,
     };
-    let f = merge_sincos(&dce(&fold_negations(&dce(&f))));
+    let mut f = dce(&f);
+    if options.factor {
+        f = factor_products(&f, options.hoist);
+    }
+    let f = merge_sincos(&dce(&fold_negations(&f)));
     let ir = hoist(&f, options.hoist);
     Ok(Ir {
         name: ir.name,

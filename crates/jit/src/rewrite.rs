@@ -28,6 +28,11 @@ impl Builder {
         Builder::default()
     }
 
+    /// The instructions appended so far.
+    pub(crate) fn insts(&self) -> &[Inst] {
+        &self.insts
+    }
+
     pub(crate) fn finish(self) -> Vec<Inst> {
         self.insts
     }

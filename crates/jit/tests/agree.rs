@@ -16,13 +16,29 @@
 //! sub-ulp error), and the sign of a zero returned by `min`/`max` of `+0` and `-0`, which Rust's
 //! `f64::min`/`max` (the core's reference) leave unspecified while the JIT returns the IEEE
 //! 754-2019 `minimum`/`maximum`; a case that meets such a pair is compared JIT vs interpreter only.
+//!
+//! Product factoring (`LowerOptions::factor`, on by default) reassociates products, which is not
+//! exact, and in a random expression a sum or function after the product can amplify that few-ulp
+//! change without bound. So the 0-ulp comparison with `eval_many` is made on the IR lowered with
+//! `factor: false` (every other rewrite still applied), while the JIT variants are compared bit for
+//! bit with the interpreter on the default, factored IR; the factored-vs-unfactored rounding bound
+//! is tested on products, where it is provable, in `tests/factor.rs`.
 
 mod common;
 
 use common::{same, ulps};
 use proptest::prelude::*;
-use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec};
+use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, LowerOptions};
 use sinew_sym::{Arena, Cmp, Expr, Func, Func2, Node};
+
+/// `spec` lowered without product factoring (see the module docs).
+fn unfactored(a: &Arena, spec: &KernelSpec) -> Ir {
+    let options = LowerOptions {
+        factor: false,
+        ..LowerOptions::default()
+    };
+    Ir::lower_with(a, spec, &options).unwrap()
+}
 
 /// A recipe for an expression, built into an arena inside the test.
 #[derive(Debug, Clone)]
@@ -182,6 +198,7 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
     let roots: Vec<Expr> = recipes.iter().map(|r| build(&a, &at, r)).collect();
     let spec = at.spec(&roots);
     let ir = Ir::lower(&a, &spec).unwrap();
+    let plain = unfactored(&a, &spec);
     let k = Kernel::from_ir(
         ir.clone(),
         &CompileOptions {
@@ -218,6 +235,8 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         let ins: Vec<&[f64]> = arrays.iter().map(|x| x.as_slice()).collect();
         let mut interp = vec![0.0; n];
         ir.eval(&ins, &mut [&mut interp]).unwrap();
+        let mut interp_plain = vec![0.0; n];
+        plain.eval(&ins, &mut [&mut interp_plain]).unwrap();
         let mut jit = vec![0.0; n];
         k.eval(&ins, &mut [&mut jit]).unwrap();
         let mut jit_inline = vec![0.0; n];
@@ -280,11 +299,11 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
             );
             if !ambiguous {
                 prop_assert!(
-                    same(interp[j], reference[j]),
-                    "interp {} vs eval_many {} ({} ulp): {}",
-                    interp[j],
+                    same(interp_plain[j], reference[j]),
+                    "unfactored interp {} vs eval_many {} ({} ulp): {}",
+                    interp_plain[j],
                     reference[j],
-                    ulps(interp[j], reference[j]),
+                    ulps(interp_plain[j], reference[j]),
                     ctx()
                 );
             }
@@ -368,7 +387,7 @@ proptest! {
         let b = build(&a, &at, &base);
         let root = a.pow(b, a.float(k));
         let spec = at.spec(&[root, b]);
-        let ir = Ir::lower(&a, &spec).unwrap();
+        let ir = unfactored(&a, &spec);
         prop_assert_eq!(ir.op_counts().by_name("pow"), Ir::lower(&a, &at.spec(&[b])).unwrap().op_counts().by_name("pow"));
         let kern = Kernel::from_ir(ir, &CompileOptions::default()).unwrap();
         for v in &points {

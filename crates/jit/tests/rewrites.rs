@@ -202,7 +202,15 @@ fn parameter_only_values_land_in_the_prelude() {
         .input("x", [x])
         .params("p", [m, l, g])
         .output("y", [e]);
-    let flat = Ir::lower_with(&a, &spec, &LowerOptions { hoist: false }).unwrap();
+    let flat = Ir::lower_with(
+        &a,
+        &spec,
+        &LowerOptions {
+            hoist: false,
+            ..LowerOptions::default()
+        },
+    )
+    .unwrap();
     assert!(flat.prelude().insts().is_empty());
     assert_eq!(flat.cache_len(), 0);
     assert_eq!(flat.main().op_counts().by_name("sin"), 1);
