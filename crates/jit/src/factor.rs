@@ -329,10 +329,10 @@ impl Emitter<'_> {
 
     fn depth_of(&mut self, v: Value) -> u32 {
         let insts = self.b.insts();
-        for i in self.depth.len()..insts.len() {
+        for inst in &insts[self.depth.len()..] {
             let mut d = 0;
-            insts[i].for_each_arg(|a| d = d.max(self.depth[a.index()]));
-            d += match insts[i] {
+            inst.for_each_arg(|a| d = d.max(self.depth[a.index()]));
+            d += match *inst {
                 Inst::Const(_) | Inst::Load { .. } | Inst::CosOf(_) => 0,
                 Inst::Call(..)
                 | Inst::SinCos(_)

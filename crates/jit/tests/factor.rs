@@ -113,7 +113,8 @@ fn products_longer_than_the_flattening_cap_stay_correct() {
     let factored = Ir::lower(&a, &spec).unwrap();
     assert!(fmuls(&factored) < fmuls(&plain), "{factored}");
     let v: Vec<f64> = (0..45).map(|i| 0.8 + 0.01 * i as f64).collect();
-    let (p, f) = (eval(&plain, &[v.clone()], 2), eval(&factored, &[v], 2));
+    let v = [v];
+    let (p, f) = (eval(&plain, &v, 2), eval(&factored, &v, 2));
     for j in 0..2 {
         // 44 factors: < 2·43 ulp (module docs).
         assert!(ulps(p[j], f[j]) < 86, "{} vs {}", p[j], f[j]);
