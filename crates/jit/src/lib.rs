@@ -3,8 +3,8 @@
 //! The pipeline: a [`KernelSpec`] names input arrays of atoms and output arrays of expressions of a
 //! [`sinew_sym::Arena`]; [`Ir::lower`] turns it into a flat SSA [`Ir`] (CSE, constant pooling and
 //! folding, power chains, shared sub-products of products computed once, `sincos` pairing,
-//! negations folded into subtractions, dead values removed) split into a parameter *prelude* and a *main* function; [`Kernel::compile`] JIT-compiles
-//! both with Cranelift. The IR prints as text, counts its operations ([`Ir::op_counts`]), has an
+//! negations folded into subtractions, dead values removed) split into a parameter *prelude* and a
+//! *main* function; [`Kernel::compile`] JIT-compiles both with Cranelift. The IR prints as text, counts its operations ([`Ir::op_counts`]), has an
 //! interpreter ([`Ir::eval`]) and a C emitter ([`emit_c`]).
 //!
 //! ```
