@@ -130,7 +130,11 @@ fn factor() -> impl Strategy<Value = (usize, i64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    // 300 cases by default; PROPTEST_CASES overrides (e.g. 5000 for a soak run).
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(300),
+        ..ProptestConfig::default()
+    })]
 
     /// Several products over a few atoms (so they share factors), some parameters, a coefficient:
     /// factored and unfactored IR within `2(k-1)` ulp per product of `k` factors, and the JIT
