@@ -22,7 +22,7 @@ pub const N_R: usize = 2;
 pub const N_P: usize = 19;
 /// Length of the parameter cache of Sinew's kernel: `mass_forcing_CACHE_LEN` in
 /// `benches/c/tutorial_sinew.c` (the `c_baseline` test checks it against the JIT kernel).
-pub const CACHE_LEN: usize = 50;
+pub const CACHE_LEN: usize = 49;
 
 // SAFETY: the declarations match the definitions in benches/c/tutorial_sinew.c and
 // benches/c/tutorial_sympy.c (generated for exactly these array lengths; the `c_baseline` test
