@@ -15,6 +15,7 @@
 #![forbid(unsafe_code)]
 
 pub mod compile;
+pub mod diagnose;
 pub mod error;
 pub mod import;
 pub mod init;
@@ -27,6 +28,7 @@ pub mod trajectory;
 pub mod tutorial;
 
 pub use compile::{BuildOptions, CompiledModel};
+pub use diagnose::{Diagnosis, FailingPoint, diagnose, explain_failure, locate_nonfinite};
 pub use error::Error;
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};

@@ -195,11 +195,25 @@ fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
         .initial_state
         .clone()
         .unwrap_or_else(|| model.initial_state.clone());
-    check_vec("initial_state", &x0, model.n_states())?;
     let p = sc
         .parameter_values
         .clone()
         .unwrap_or_else(|| model.parameter_values.clone());
+    // A non-finite entry is named (index and state or parameter) before the length check.
+    for (what, v, names) in [
+        ("initial_state", &x0, &model.state_names),
+        ("parameter_values", &p, &model.parameter_names),
+    ] {
+        if let Some(i) = v.iter().position(|x| !x.is_finite())
+            && v.len() == names.len()
+        {
+            return Err(Error::Scenario(format!(
+                "{what}[{i}] (`{}`) = {} is not finite",
+                names[i], v[i]
+            )));
+        }
+    }
+    check_vec("initial_state", &x0, model.n_states())?;
     check_vec("parameter_values", &p, model.n_parameters())?;
     let schedule = sc
         .input_schedule

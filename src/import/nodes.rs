@@ -393,14 +393,66 @@ fn derivative(scope: &Scope<'_>, c: &Call<'_, '_>) -> Result<Expr, Fail> {
         return Err(c.invalid("expects at least one variable"));
     }
     let d = match a.node(*e) {
-        Node::Dynamic(name, k) => a.dynamic_derivative(&a.name_str(name), k + order),
-        _ => (0..order).fold(*e, |x, _| a.dt(x)),
+        Node::Dynamic(name, k) => {
+            let total = k
+                .checked_add(order)
+                .ok_or_else(|| c.invalid("order overflows"))?;
+            a.dynamic_derivative(&a.name_str(name), total)
+        }
+        // In a model expression the derivative is an error anyway: name it without computing it
+        // (differentiating a compound expression `order` times can take unbounded time).
+        _ if scope.declared.is_some() => {
+            let text = format!(
+                "Derivative({}, ({}, {order}))",
+                a.display(*e),
+                scope.time_name
+            );
+            return Err(Fail {
+                offset: c.off,
+                kind: FailKind::Derivative(text),
+            });
+        }
+        _ => compound_derivative(scope, c, *e, order)?,
     };
     if scope.declared.is_some() {
         return Err(Fail {
             offset: c.off,
             kind: FailKind::Derivative(a.display(d).to_string()),
         });
+    }
+    Ok(d)
+}
+
+/// Highest order of a time derivative of a compound expression (`Derivative(sin(q(t)), (t, n))`);
+/// a state's own derivative `q^(n)(t)` has no limit. Each order multiplies the size of a product
+/// by up to its number of factors, so the order and the expression are both bounded.
+pub const MAX_DERIVATIVE_ORDER: u32 = 4;
+
+/// Largest expression (in DAG nodes) whose time derivative [`derivative`] computes.
+pub const MAX_DERIVATIVE_NODES: usize = 2_000;
+
+/// The `order`-th time derivative of the compound expression `e`, within the limits above.
+fn compound_derivative(
+    scope: &Scope<'_>,
+    c: &Call<'_, '_>,
+    e: Expr,
+    order: u32,
+) -> Result<Expr, Fail> {
+    let a = scope.arena;
+    if order > MAX_DERIVATIVE_ORDER {
+        return Err(c.invalid(format!(
+            "order {order} of a derivative of a compound expression is above the limit {MAX_DERIVATIVE_ORDER}"
+        )));
+    }
+    let mut d = e;
+    for _ in 0..order {
+        let nodes = a.reachable(&[d]).len();
+        if nodes > MAX_DERIVATIVE_NODES {
+            return Err(c.invalid(format!(
+                "the expression to differentiate has {nodes} nodes, above the limit {MAX_DERIVATIVE_NODES}"
+            )));
+        }
+        d = a.dt(d);
     }
     Ok(d)
 }

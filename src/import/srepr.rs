@@ -518,6 +518,10 @@ impl<'a> Parser<'a, '_> {
                 }
                 Tok::LParen => self.lparen(off)?,
                 Tok::Comma => {
+                    // `(,` and `,,` have no value before the comma (they used to be accepted as if absent).
+                    if self.top().expect == Expect::ValueOrClose {
+                        return Err(Fail::syntax(off, "expected a value before `,`"));
+                    }
                     self.close_value(off, "`,`")?;
                     if matches!(self.top().head, Head::Root) {
                         return Err(Fail::syntax(off, "unexpected `,` at the top level"));

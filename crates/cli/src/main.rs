@@ -229,7 +229,12 @@ fn cmd_simulate(
     };
     let (mut traj, err) = match simulate(&compiled, &sc, &opts) {
         Ok(t) => (t, None),
-        Err(Error::Integration { message, partial }) => (*partial, Some(message)),
+        Err(Error::Integration { message, partial }) => {
+            let message = with_cause(&model, &compiled, &sc, &opts, message);
+            let mut traj = *partial;
+            traj.failure = Some(message.clone());
+            (traj, Some(message))
+        }
         Err(e) => return Err(e.into()),
     };
     traj.timing.parse_s = parse_s;
@@ -244,6 +249,28 @@ fn cmd_simulate(
             message: format!("integration failed: {message}"),
             code: 1,
         }),
+    }
+}
+
+/// `message` of a failed integration, followed by the origin of the non-finite value when the
+/// failure was one ([`sinew::explain_failure`]: the operation, its arguments, the equation and
+/// the time). The facade reports the failure as text only, so its kind is recognised by the
+/// integrator's wording `non-finite`; the diagnosis repeats the integration, which a
+/// non-finite failure has cut short.
+fn with_cause(
+    model: &OdeModel,
+    compiled: &CompiledModel,
+    sc: &Scenario,
+    opts: &SimOptions,
+    message: String,
+) -> String {
+    if !message.contains("non-finite") {
+        return message;
+    }
+    match sinew::explain_failure(model, compiled, sc, opts) {
+        Ok(Some(d)) => format!("{message}; cause: {d}"),
+        Ok(None) => format!("{message}; cause: no operation of M or F is non-finite there"),
+        Err(e) => format!("{message}; no diagnosis: {e}"),
     }
 }
 

@@ -330,3 +330,73 @@ fn emit_c_and_bench_run() {
     assert!(v["ir_ops"]["fmul"].as_u64().unwrap() > 0);
     assert!(v["eval_ns"]["mass_forcing"].as_f64().unwrap() > 0.0);
 }
+
+/// `x' = -1` from 1 and `y' = sqrt(x - 1/2)`: the root's argument `1/2 - t` goes negative after
+/// `t = 1/2`. `simulate` exits 1 with one line naming the operation, its negative argument and the
+/// equation, and still writes the trajectory up to the failure (which ends just before `t = 1/2`:
+/// within 1e-6 of it, since the step size collapses there).
+#[test]
+fn domain_error_is_diagnosed_and_partial_trajectory_written() {
+    let model = tmp(
+        "sqrt_negative.json",
+        r#"{"format": "sympy-ode/1", "name": "sqrt_negative", "time": "Symbol('t')",
+        "states": ["Function('x')(Symbol('t'))", "Function('y')(Symbol('t'))"],
+        "mass_matrix": [["Integer(1)", "Integer(0)"], ["Integer(0)", "Integer(1)"]],
+        "forcing": ["Integer(-1)",
+          "Pow(Add(Function('x')(Symbol('t')), Rational(-1, 2)), Rational(1, 2))"],
+        "parameter_values": [], "initial_state": [1.0, 0.0]}"#,
+    );
+    let out_file =
+        std::env::temp_dir().join(format!("sinew-cli-{}/sqrt-out.json", std::process::id()));
+    let args = [
+        "simulate",
+        model.to_str().unwrap(),
+        "--t-end",
+        "1",
+        "--out",
+        out_file.to_str().unwrap(),
+    ];
+    fails_with(&args, 1, "; cause: sqrt(-");
+    fails_with(&args, 1, ") = NaN in forcing[1] at t = 0.5");
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    assert_eq!(v["status"], "failed");
+    assert!(
+        v["message"].as_str().unwrap().contains("cause: sqrt(-"),
+        "{}",
+        v["message"]
+    );
+    let t = floats(&v["t"]);
+    let last = *t.last().unwrap();
+    assert!(last < 0.5 && last > 0.5 - 1e-6, "ends at {last}");
+    let xs = v["x"].as_array().unwrap();
+    assert_eq!(xs.len(), t.len());
+    // x(t) = 1 - t is integrated exactly up to rounding (constant derivative).
+    let x_last = floats(xs.last().unwrap())[0];
+    assert!((x_last - (1.0 - last)).abs() <= 1e-14, "{x_last} at {last}");
+}
+
+/// `M = [[k]]` with `k = 0`: singular at the first evaluation. Exit 1, and the CSV still has its
+/// header and the one sample (the initial state) computed before the failure.
+#[test]
+fn singular_mass_matrix_writes_partial_csv_and_exits_1() {
+    let model = tmp(
+        "singular.json",
+        &tiny_model("Integer(1)", "0.0").replace(r#"[["Integer(1)"]]"#, r#"[["Symbol('k')"]]"#),
+    );
+    let csv = std::env::temp_dir().join(format!("sinew-cli-{}/singular.csv", std::process::id()));
+    fails_with(
+        &[
+            "simulate",
+            model.to_str().unwrap(),
+            "--t-end",
+            "1",
+            "--out",
+            csv.to_str().unwrap(),
+        ],
+        1,
+        "singular mass matrix (row 0) at t = 0",
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines, ["t,x", "0.0,1.0"]);
+}
