@@ -303,7 +303,7 @@ fn scenario_breaks_not_increasing() {
             "breaks": [0.5, 0.2], "values": [[], [], []]}}"#,
     )
     .unwrap();
-    let e = sc.validate(&m, "scenario").err().expect("rejected");
+    let e = sc.validate(&m, "scenario").expect_err("rejected");
     assert!(matches!(e, ImportError::Invalid { .. }), "{e:?}");
     documented(&e.to_string(), &["scenario.input_schedule.breaks[1]"]);
 }
@@ -312,7 +312,7 @@ fn scenario_breaks_not_increasing() {
 fn scenario_wrong_length() {
     let m = model(&one_state());
     let sc = sinew::import::parse_scenario(r#"{"initial_state": [1, 2, 3]}"#).unwrap();
-    let e = sc.validate(&m, "scenario").err().expect("rejected");
+    let e = sc.validate(&m, "scenario").expect_err("rejected");
     assert!(
         matches!(
             e,
@@ -334,9 +334,7 @@ fn simulate_non_finite_parameter() {
         parameter_values: Some(vec![f64::INFINITY]),
         ..span(1.0)
     };
-    let e = simulate(&c, &sc, &SimOptions::default())
-        .err()
-        .expect("rejected");
+    let e = simulate(&c, &sc, &SimOptions::default()).expect_err("rejected");
     assert!(matches!(e, Error::Scenario(_)), "{e:?}");
     documented(&e.to_string(), &["parameter_values[0]", "`k`", "inf"]);
 }
@@ -344,9 +342,7 @@ fn simulate_non_finite_parameter() {
 #[test]
 fn simulate_no_t_span() {
     let c = compiled(&model(&one_state()));
-    let e = simulate(&c, &Scenario::default(), &SimOptions::default())
-        .err()
-        .expect("rejected");
+    let e = simulate(&c, &Scenario::default(), &SimOptions::default()).expect_err("rejected");
     assert!(matches!(e, Error::Scenario(_)), "{e:?}");
     documented(&e.to_string(), &["t_span"]);
 }
@@ -520,9 +516,8 @@ fn constraint_initialisation_does_not_converge() {
     v["coordinates"] = json!({"independent": [1], "dependent": [0]});
     v["initial_state"] = json!([0.5, 0.0]);
     let m = model(&v);
-    let e = consistent_state(&m, &m.initial_state, &[], InitOptions::default())
-        .err()
-        .expect("no root");
+    let e =
+        consistent_state(&m, &m.initial_state, &[], InitOptions::default()).expect_err("no root");
     assert!(
         matches!(
             e,
@@ -539,8 +534,7 @@ fn constraint_without_partition() {
     v["holonomic"] = json!([format!("Add({X}, Integer(-1))")]);
     let m = model(&v);
     let e = consistent_state(&m, &m.initial_state, &[], InitOptions::default())
-        .err()
-        .expect("no partition");
+        .expect_err("no partition");
     assert!(matches!(e, InitError::NoPartition { .. }), "{e:?}");
     documented(&e.to_string(), &["`coordinates`"]);
 }
@@ -553,8 +547,7 @@ fn constraint_not_finite_at_the_initial_state() {
     v["initial_state"] = json!([-1.0, 0.0]);
     let m = model(&v);
     let e = consistent_state(&m, &m.initial_state, &[], InitOptions::default())
-        .err()
-        .expect("log of a negative");
+        .expect_err("log of a negative");
     assert!(matches!(e, InitError::NonFinite { index: 0, .. }), "{e:?}");
     documented(&e.to_string(), &["holonomic constraint 0"]);
 }
@@ -582,6 +575,6 @@ fn input_schedule_wrong_type() {
         kind: "linear".into(),
         ..InputSchedule::constant(vec![])
     };
-    let e = s.validate(0, "input_schedule").err().expect("rejected");
+    let e = s.validate(0, "input_schedule").expect_err("rejected");
     documented(&e.to_string(), &["input_schedule.type", "`linear`"]);
 }
