@@ -19,8 +19,14 @@ fn expr_err(text: &str) -> ImportError {
 fn huge_derivative_order_is_rejected_at_once() {
     let e = expr_err("Derivative(sin(Symbol('k')), Tuple(Symbol('t'), Integer(4000000000)))");
     let msg = e.to_string();
-    assert!(matches!(e, ImportError::InvalidNode { offset: 0, .. }), "{e:?}");
-    assert!(msg.contains("order 4000000000") && msg.contains("limit 4"), "{msg}");
+    assert!(
+        matches!(e, ImportError::InvalidNode { offset: 0, .. }),
+        "{e:?}"
+    );
+    assert!(
+        msg.contains("order 4000000000") && msg.contains("limit 4"),
+        "{msg}"
+    );
 }
 
 /// The limits still allow what they are for: the 4th time derivative of `sin(q(t))`.
@@ -74,7 +80,10 @@ fn derivative_order_overflow_is_an_error() {
 /// Empty arguments `Add(, x)` and `Add(x,, y)` were read as if the gap were not there.
 #[test]
 fn empty_arguments_are_syntax_errors() {
-    for (text, offset) in [("Add(, Symbol('x'))", 4), ("Add(Symbol('x'),, Symbol('y'))", 16)] {
+    for (text, offset) in [
+        ("Add(, Symbol('x'))", 4),
+        ("Add(Symbol('x'),, Symbol('y'))", 16),
+    ] {
         match expr_err(text) {
             ImportError::Syntax { offset: o, .. } => assert_eq!(o, offset, "{text}"),
             other => panic!("{text}: {other:?}"),
@@ -96,4 +105,32 @@ fn model_derivative_is_not_computed() {
         msg.contains("forcing[0]: derivative `Derivative(cos(k), (t, 4000000000))`"),
         "{msg}"
     );
+}
+
+/// Found by the `model` fuzz target in its first 3 seconds (`tests/data/fuzz/model-crash-9add80ba.json`,
+/// a `contact.json` seed mutated with NUL bytes and a `ش` outside any string): the retry that
+/// quotes Python's `NaN`/`Infinity` sliced the text inside that character and panicked. Now it is
+/// the plain JSON error at the first bad byte (the NULs, line 8).
+#[test]
+fn non_ascii_outside_strings_is_a_json_error() {
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/fuzz/model-crash-9add80ba.json"
+    ))
+    .unwrap();
+    let text = String::from_utf8(bytes).expect("the artifact is UTF-8");
+    match parse_model(&text) {
+        Err(ImportError::Json { line, .. }) => {
+            let want = text[..text.find('\0').unwrap()].lines().count();
+            assert_eq!((line, want), (8, 8));
+        }
+        Err(other) => panic!("expected a JSON error, got {other:?}"),
+        Ok(_) => panic!("accepted"),
+    }
+    for text in ["{\"format\": é}", "[NaN, é]", "{\"a\": NaN ü}"] {
+        assert!(
+            matches!(parse_model(text), Err(ImportError::Json { .. })),
+            "{text}"
+        );
+    }
 }

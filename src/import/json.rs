@@ -83,9 +83,11 @@ pub(crate) fn quote_nonfinite(text: &str) -> Option<String> {
             i += 1;
             continue;
         }
+        // Compare bytes: `i` may be inside a multi-byte character (outside strings that is
+        // invalid JSON, but slicing the `str` there would panic; found by fuzzing).
         let token = ["-Infinity", "Infinity", "NaN"]
             .into_iter()
-            .find(|t| text[i..].starts_with(t));
+            .find(|t| b[i..].starts_with(t.as_bytes()));
         match token {
             Some(t) => {
                 out.push_str(&text[copied..i]);
