@@ -1,7 +1,9 @@
 //! `sinew`: run `sympy-ode/1` models from the command line.
 //!
 //! Errors are one line on stderr; the exit status is 2 for bad input and 1 for a failed integration
-//! (whose partial trajectory is still written).
+//! (whose partial trajectory is still written). When the integration failed on a NaN or infinity,
+//! the line and the written trajectory's `message` end with its cause: the operation that produced
+//! it (`sqrt(-0.3)`, `log(0)`, …), the equation it feeds and the time (see `docs/errors.md`).
 #![forbid(unsafe_code)]
 
 use std::io::Write;
