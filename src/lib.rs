@@ -23,6 +23,7 @@
 #![forbid(unsafe_code)]
 
 pub mod compile;
+pub mod diagnose;
 pub mod error;
 mod explicit;
 pub mod import;
@@ -37,6 +38,7 @@ pub mod trajectory;
 pub mod tutorial;
 
 pub use compile::{BuildOptions, CompiledModel, RhsChecks};
+pub use diagnose::{Diagnosis, FailingPoint, diagnose, explain_failure, locate_nonfinite};
 pub use error::Error;
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};
