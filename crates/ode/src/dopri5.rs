@@ -91,7 +91,17 @@ impl Dopri5 {
         let t = self.t;
         let n = self.x.len();
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let (x, xs) = (&self.x, &mut self.xs);
+        let (x, xs) = (&self.x[..n], &mut self.xs[..n]);
+        // Every vector resliced to length n, so the loops below compile without bounds checks.
+        let (k1, k2, k3, k4, k5, k6, k7) = (
+            &mut k1[..n],
+            &mut k2[..n],
+            &mut k3[..n],
+            &mut k4[..n],
+            &mut k5[..n],
+            &mut k6[..n],
+            &mut k7[..n],
+        );
         for i in 0..n {
             xs[i] = x[i] + h * A21 * k1[i];
         }
@@ -113,14 +123,15 @@ impl Dopri5 {
                 x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
         ctx.rhs(sys, t_new, xs, k6)?;
-        let xn = &mut self.x_new;
+        let xn = &mut self.x_new[..n];
         for i in 0..n {
             xn[i] =
                 x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
         ctx.rhs(sys, t_new, xn, k7)?;
+        let err = &mut self.err[..n];
         for i in 0..n {
-            self.err[i] =
+            err[i] =
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
         Ok(())
@@ -185,10 +196,20 @@ impl Stepper for Dopri5 {
                     let n = self.x.len();
                     let [k1, _, k3, k4, k5, k6, k7] = &self.k;
                     let [r0, r1, r2, r3, r4] = &mut self.rc;
+                    let (k1, k3, k4, k5, k6, k7) =
+                        (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+                    let (r0, r1, r2, r3, r4) = (
+                        &mut r0[..n],
+                        &mut r1[..n],
+                        &mut r2[..n],
+                        &mut r3[..n],
+                        &mut r4[..n],
+                    );
+                    let (x, x_new) = (&self.x[..n], &self.x_new[..n]);
                     for i in 0..n {
-                        let dx = self.x_new[i] - self.x[i];
+                        let dx = x_new[i] - x[i];
                         let bspl = h * k1[i] - dx;
-                        r0[i] = self.x[i];
+                        r0[i] = x[i];
                         r1[i] = dx;
                         r2[i] = bspl;
                         r3[i] = dx - h * k7[i] - bspl;

@@ -84,6 +84,7 @@ pub(crate) fn clamp_step(t: f64, h: f64, h_max: f64, t_end: f64) -> (f64, bool) 
 /// `sk_i = atol_i + rtol_i max(|x0_i|, |x1_i|)`.
 pub(crate) fn error_norm(e: &[f64], x0: &[f64], x1: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
     let n = e.len();
+    let (x0, x1, rtol, atol) = (&x0[..n], &x1[..n], &rtol[..n], &atol[..n]);
     let mut s = 0.0;
     for i in 0..n {
         let sk = atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs());
