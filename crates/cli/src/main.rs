@@ -94,6 +94,15 @@ enum Command {
         /// Scenario to simulate.
         #[arg(long)]
         scenario: Option<PathBuf>,
+        /// Integration method of the timed simulation.
+        #[arg(long, value_enum, default_value = "dopri5")]
+        method: MethodArg,
+        /// Relative tolerance of the timed simulation.
+        #[arg(long, default_value_t = 1e-6)]
+        rtol: f64,
+        /// Absolute tolerance of the timed simulation.
+        #[arg(long, default_value_t = 1e-8)]
+        atol: f64,
         /// One JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -393,7 +402,12 @@ fn median_ns(mut f: impl FnMut()) -> f64 {
     samples[samples.len() / 2]
 }
 
-fn cmd_bench(model_path: &Path, scen: Option<&Path>, as_json: bool) -> Result<(), Fail> {
+fn cmd_bench(
+    model_path: &Path,
+    scen: Option<&Path>,
+    opts: &SimOptions,
+    as_json: bool,
+) -> Result<(), Fail> {
     let (model, parse_s) = load(model_path)?;
     let compiled = CompiledModel::new(&model)?;
     let n = compiled.n_states();
@@ -420,15 +434,23 @@ fn cmd_bench(model_path: &Path, scen: Option<&Path>, as_json: bool) -> Result<()
         Some(p) => {
             let sc = load_scenario(p)?;
             sc.validate(&model, "scenario")?;
-            let opts = SimOptions::default();
-            let mut runs: Vec<f64> = Vec::new();
-            for _ in 0..21 {
-                let s = Instant::now();
-                simulate(&compiled, &sc, &opts)?;
-                runs.push(s.elapsed().as_secs_f64());
-            }
-            runs.sort_by(f64::total_cmp);
-            Some(runs[runs.len() / 2])
+            // A warm, reused workspace (as in a sweep); the median of 21 runs, with the outputs
+            // at every sample and without.
+            let median = |outputs: bool| -> Result<(f64, usize), Fail> {
+                let mut sim = sinew::Simulator::new(&compiled).with_outputs(outputs);
+                let mut runs: Vec<f64> = Vec::new();
+                let mut nfev = 0;
+                for _ in 0..21 {
+                    let s = Instant::now();
+                    nfev = sim.simulate(&sc, opts)?.stats.nfev;
+                    runs.push(s.elapsed().as_secs_f64());
+                }
+                runs.sort_by(f64::total_cmp);
+                Ok((runs[runs.len() / 2], nfev))
+            };
+            let (with, nfev) = median(true)?;
+            let (states_only, _) = median(false)?;
+            Some((with, states_only, nfev))
         }
         None => None,
     };
@@ -445,8 +467,10 @@ fn cmd_bench(model_path: &Path, scen: Option<&Path>, as_json: bool) -> Result<()
         "ir_ops": ops,
         "eval_ns": {"mass_forcing": mf_ns, "rhs": rhs_ns, "jacobian": jac_ns},
     });
-    if let Some(s) = simulate_s {
-        doc["simulate_s"] = json!(s);
+    if let Some((with, states_only, nfev)) = simulate_s {
+        doc["simulate_s"] = json!(with);
+        doc["simulate_states_only_s"] = json!(states_only);
+        doc["simulate_nfev"] = json!(nfev);
     }
     if as_json {
         return write_out("-", &doc.to_string());
@@ -463,10 +487,14 @@ fn cmd_bench(model_path: &Path, scen: Option<&Path>, as_json: bool) -> Result<()
         rhs_ns,
         jac_ns
     );
-    if let Some(s) = simulate_s {
+    if let Some((with, states_only, nfev)) = simulate_s {
         text.push_str(&format!(
-            "simulate {:9.3} ms (median of 21, default method and tolerances)\n",
-            s * 1e3
+            "simulate {:9.3} ms with outputs, {:.3} ms states only (median of 21, {:?} rtol {:e} atol {:e}, {nfev} rhs)\n",
+            with * 1e3,
+            states_only * 1e3,
+            opts.method,
+            opts.rtol,
+            opts.atol
         ));
     }
     write_out("-", text.trim_end())
@@ -498,8 +526,19 @@ fn run(cmd: Command) -> Result<(), Fail> {
         Command::Bench {
             model,
             scenario,
+            method,
+            rtol,
+            atol,
             json,
-        } => cmd_bench(&model, scenario.as_deref(), json),
+        } => {
+            let opts = SimOptions {
+                method: crate::method(method),
+                rtol,
+                atol,
+                ..SimOptions::default()
+            };
+            cmd_bench(&model, scenario.as_deref(), &opts, json)
+        }
         Command::EmitC { model } => {
             let (model, _) = load(&model)?;
             let compiled = CompiledModel::new(&model)?;
