@@ -5,9 +5,9 @@
 //! - Sinew's JIT through [`Evaluator::run`](sinew::jit::Evaluator::run) with the parameter
 //!   prelude cached (the hot-loop path), through the checked [`Kernel::eval`] (prelude and main
 //!   on every call), and through the two-lane `f64x2` evaluator (two points per call);
-//! - with `--features c-baseline`: gcc -O2 on Sinew's own C (`benches/c/tutorial_sinew.c`), main
+//! - with `--features c-baseline`: gcc -O2 on Sinew's own C (`crates/jit/benches/c/tutorial_sinew.c`), main
 //!   with the prelude cached and prelude + main, and gcc -O2 on SymPy's `cse` + `ccode` C
-//!   (`benches/c/tutorial_sympy.c`), which recomputes everything on every call.
+//!   (`crates/jit/benches/c/tutorial_sympy.c`), which recomputes everything on every call.
 //!
 //! Also the compile time of each kernel: lowering the `(M, F)` spec to IR, Cranelift on that IR
 //! (the "kernel compile ≤ 5 ms" is the sum), and Cranelift on the outputs and Jacobian
@@ -22,8 +22,7 @@
 )]
 
 #[cfg(feature = "c-baseline")]
-#[path = "common/c_baseline.rs"]
-mod c_baseline;
+use sinew::jit::c_baseline;
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};

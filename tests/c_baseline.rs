@@ -1,13 +1,12 @@
 //! The gcc-compiled C baselines of `benches/tutorial_kernel.rs` (`--features c-baseline`) compute
 //! the same `(M, F)` as Sinew's JIT kernel at the 20 points of
-//! `tests/data/arm_lever_checks.json`, and the committed `benches/c/tutorial_sinew.c` is the
-//! current C emitter output (regenerate with `benches/c/regenerate.sh`).
+//! `tests/data/arm_lever_checks.json`, and the committed `crates/jit/benches/c/tutorial_sinew.c` is the
+//! current C emitter output (regenerate with `crates/jit/benches/c/regenerate_tutorial.sh`).
 //!
 //! `cargo test --features c-baseline --test c_baseline`
 #![cfg(feature = "c-baseline")]
 
-#[path = "../benches/common/c_baseline.rs"]
-mod c_baseline;
+use sinew::jit::c_baseline;
 
 use c_baseline::{CACHE_LEN, N_P, N_R, N_X};
 use sinew::{BuildOptions, CompiledModel};
@@ -89,18 +88,21 @@ fn committed_sinew_c_is_the_current_emitter_output() {
     assert_eq!(
         ir.cache_len(),
         CACHE_LEN,
-        "benches/common/c_baseline.rs CACHE_LEN"
+        "sinew_jit::c_baseline::CACHE_LEN"
     );
     let lens: Vec<usize> = ir.inputs().iter().map(|d| d.len).collect();
     assert_eq!(lens, [1, N_X, N_R, N_P], "input arrays t, x, r, p");
     let lens: Vec<usize> = ir.outputs().iter().map(|d| d.len).collect();
     assert_eq!(lens, [N_X * N_X, N_X], "output arrays m, f");
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/c/tutorial_sinew.c");
-    let committed = std::fs::read_to_string(path).expect("benches/c/tutorial_sinew.c");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/crates/jit/benches/c/tutorial_sinew.c"
+    );
+    let committed = std::fs::read_to_string(path).expect("crates/jit/benches/c/tutorial_sinew.c");
     // `sinew emit-c` separates kernels with a blank line, which the cut keeps.
     assert!(
         committed.trim_end() == sinew::jit::emit_c(ir).trim_end(),
-        "benches/c/tutorial_sinew.c is stale: run benches/c/regenerate.sh"
+        "crates/jit/benches/c/tutorial_sinew.c is stale: run crates/jit/benches/c/regenerate_tutorial.sh"
     );
 }
 

@@ -10,7 +10,7 @@ order of ``tests/data/arm_lever.json``; ``m`` the mass matrix row-major (100), `
 (10). Everything is recomputed on every call (SymPy has no parameter hoisting). This is the
 "gcc -O2 on SymPy's C" baseline of ``benches/tutorial_kernel.rs`` (issue #3)::
 
-    python3 benches/compare/sympy_ccode.py > benches/c/tutorial_sympy.c
+    python3 benches/compare/sympy_ccode.py > crates/jit/benches/c/tutorial_sympy.c
 """
 import sys
 

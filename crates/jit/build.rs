@@ -1,6 +1,8 @@
 //! With the `c-baseline` feature, compiles the committed C of the synthetic benchmark kernels
-//! (`benches/c/*.c`, written by `cargo run -p sinew-jit --example emit`) with the system C compiler
-//! at `-O2 -ffp-contract=off`, for the `eval` bench's gcc comparison. Without it, does nothing.
+//! (`benches/c/synthetic_*.c`, written by `cargo run -p sinew-jit --example emit`) and of the
+//! tutorial's `(M, F)` kernel (`benches/c/tutorial_*.c`, Sinew's and SymPy's C, see
+//! `benches/c/regenerate_tutorial.sh`) with the system C compiler at `-O2 -ffp-contract=off` (no
+//! fused multiply-adds, as the JIT), for the gcc comparisons. Without it, does nothing.
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
@@ -10,6 +12,8 @@ fn main() {
         cc::Build::new()
             .file("benches/c/synthetic_1k.c")
             .file("benches/c/synthetic_10k.c")
+            .file("benches/c/tutorial_sinew.c")
+            .file("benches/c/tutorial_sympy.c")
             .opt_level(2)
             .flag("-ffp-contract=off")
             .flag("-fno-fast-math")

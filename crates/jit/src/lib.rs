@@ -71,6 +71,8 @@
 //! chains (≤ 5 ulp from `powf`). `min`/`max` follow IEEE 754-2019 `minimum`/`maximum` (NaN if either
 //! argument is NaN, `-0 < +0`), as the symbolic core documents them.
 
+#[cfg(feature = "c-baseline")]
+pub mod c_baseline;
 mod codegen;
 mod emit_c;
 mod error;

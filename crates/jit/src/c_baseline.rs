@@ -1,7 +1,8 @@
-//! The gcc -O2 builds of the tutorial's `(M, F)` kernel that `build.rs` links with the
+//! The gcc -O2 builds of the tutorial's `(M, F)` kernel that this crate's `build.rs` links with the
 //! `c-baseline` feature: Sinew's own C (`benches/c/tutorial_sinew.c`, `sinew emit-c`) and SymPy's
-//! `cse` + `ccode` C (`benches/c/tutorial_sympy.c`). Shared by `benches/tutorial_kernel.rs` and
-//! `tests/c_baseline.rs`.
+//! `cse` + `ccode` C (`benches/c/tutorial_sympy.c`), the codegen baselines of the facade's
+//! `benches/tutorial_kernel.rs` and `tests/c_baseline.rs` (root feature `c-baseline`). They live
+//! here because this crate is the one boundary where Sinew calls native code through `unsafe`.
 //!
 //! The C functions take bare pointers; they are declared here with fixed-length array
 //! references, so the lengths are part of the (safe) Rust signature and no caller writes
@@ -9,10 +10,6 @@
 //! the states (10), `r` the inputs (2), `p` the parameters (19), `cache` the parameter-only
 //! values the prelude computes ([`CACHE_LEN`]), `m` the mass matrix row-major (100), `f` the
 //! forcing (10).
-#![allow(
-    unsafe_code,
-    reason = "declaring the gcc-compiled C functions needs an extern block"
-)]
 
 /// Number of states.
 pub const N_X: usize = 10;
