@@ -410,3 +410,22 @@ fn two_lane_sweeps_match_the_analytic_solution() {
     let err = Plan::new(&spec(v), &compiled).unwrap_err().to_string();
     assert!(err.contains("lanes"), "{err}");
 }
+
+/// A design too large to hold in memory is refused before anything is allocated, naming the field.
+#[test]
+fn oversized_designs_are_refused() {
+    let (_, compiled) = oscillator();
+    let mut v = json!({
+        "parameters": [{"name": "k", "low": 1, "high": 10}, {"name": "c", "low": 0.1, "high": 1}],
+        "design": {"kind": "uniform", "n": 30_000_000u64, "seed": 1},
+        "t_span": [0, 1],
+        "metrics": ["final:q"]
+    });
+    let err = Plan::new(&spec(v.clone()), &compiled)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("design") && err.contains("30000000"), "{err}");
+    v["design"] = json!({"kind": "grid", "points": 5000});
+    let err = Plan::new(&spec(v), &compiled).unwrap_err().to_string();
+    assert!(err.contains("design"), "{err}");
+}

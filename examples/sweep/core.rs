@@ -242,8 +242,26 @@ impl SplitMix64 {
     }
 }
 
-/// Largest run list a spec may ask for.
-pub const MAX_RUNS: usize = 100_000_000;
+/// Largest run list a spec may ask for (the design is held in memory: `MAX_RUNS` runs of one
+/// parameter take ~0.3 GB; larger studies are split into several specs or shards of a seed range).
+pub const MAX_RUNS: usize = 10_000_000;
+
+/// Largest number of swept values (runs × parameters) a design may hold: 5·10⁷ values, ~0.4 GB
+/// of `f64`, so that a hostile or mistyped spec gets an error instead of exhausting memory.
+pub const MAX_VALUES: usize = 50_000_000;
+
+/// Checks the memory budget of `runs` runs of `d` parameters.
+fn check_values(runs: usize, d: usize) -> Result<(), SweepError> {
+    match runs.checked_mul(d.max(1)) {
+        Some(v) if v <= MAX_VALUES => Ok(()),
+        _ => Err(invalid(
+            "design",
+            format!(
+                "{runs} runs of {d} parameters exceed the {MAX_VALUES}-value budget; split the sweep"
+            ),
+        )),
+    }
+}
 
 /// The design's points, run by run (`points[i][j]` is parameter `j` of run `i`).
 pub fn design_points(spec: &Spec) -> Result<Vec<Vec<f64>>, SweepError> {
@@ -286,6 +304,7 @@ pub fn design_points(spec: &Spec) -> Result<Vec<Vec<f64>>, SweepError> {
                     .ok_or_else(|| invalid("design", format!("more than {MAX_RUNS} runs")))?;
                 counts.push(k);
             }
+            check_values(total, d)?;
             let mut out = Vec::with_capacity(total);
             for i in 0..total {
                 let mut rem = i;
@@ -307,6 +326,7 @@ pub fn design_points(spec: &Spec) -> Result<Vec<Vec<f64>>, SweepError> {
         }
         Design::Uniform { n, seed } => {
             check_n(*n)?;
+            check_values(*n, d)?;
             let mut rng = SplitMix64::new(*seed);
             Ok((0..*n)
                 .map(|_| {
@@ -319,6 +339,7 @@ pub fn design_points(spec: &Spec) -> Result<Vec<Vec<f64>>, SweepError> {
         }
         Design::LatinHypercube { n, seed } => {
             check_n(*n)?;
+            check_values(*n, d)?;
             let mut rng = SplitMix64::new(*seed);
             let mut out = vec![vec![0.0; d]; *n];
             for (j, r) in spec.parameters.iter().enumerate() {

@@ -9,8 +9,8 @@ mod core;
 use libfuzzer_sys::fuzz_target;
 
 /// The run list is materialised (`n` vectors), so specs asking for more runs than this are only
-/// parsed: a spec of up to `MAX_RUNS` (10⁸) runs legitimately needs gigabytes, which is the
-/// sweep's documented limit, not a parser defect.
+/// parsed: a spec within the sweep's documented limits (`MAX_RUNS` = 10⁷ runs, `MAX_VALUES` =
+/// 5·10⁷ values) may still legitimately need a few hundred megabytes per fuzz input.
 const MAX_FUZZ_RUNS: usize = 10_000;
 
 fn runs(spec: &core::Spec) -> usize {
