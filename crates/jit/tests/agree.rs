@@ -192,6 +192,21 @@ fn signed_zero_min_max(a: &Arena, roots: &[Expr], v: &[f64; N_ATOMS], at: &Atoms
         .any(|p| p[0] == 0.0 && p[1] == 0.0 && p[0].to_bits() != p[1].to_bits())
 }
 
+/// Whether an expression uses the one documented non-bit-exact lowering: a `Float` exponent with an
+/// integral value `|n| ≤ MAX_FLOAT_POWI` becomes the `powi` chain, while the symbolic interpreter
+/// calls `powf` (≤ 5 ulp apart, see `sinew_jit::lower`); a later cancellation can magnify that, so
+/// such outputs are not compared bit for bit with the symbolic interpreter.
+fn float_integer_power(a: &Arena, roots: &[Expr]) -> bool {
+    a.reachable(roots).into_iter().any(|e| match a.node(e) {
+        Node::Pow(_, x) => matches!(
+            a.as_number(x),
+            Some(sinew_sym::Number::Float(f))
+                if f == f.trunc() && f != 0.0 && f.abs() <= sinew_jit::MAX_FLOAT_POWI as f64
+        ),
+        _ => false,
+    })
+}
+
 fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> {
     let a = Arena::new();
     let at = Atoms::new(&a);
@@ -268,7 +283,7 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
                 at.all.iter().position(|&x| x == e).map(|i| v[i])
             })
             .unwrap();
-        let ambiguous = signed_zero_min_max(&a, &roots, v, &at);
+        let ambiguous = signed_zero_min_max(&a, &roots, v, &at) || float_integer_power(&a, &roots);
         for j in 0..n {
             let ctx = || format!("output {j} at {v:?}\n{}\n{ir}", a.display(roots[j]));
             prop_assert!(
