@@ -16,7 +16,9 @@ use sinew_ode::{Options, Solver, System};
 use crate::compile::CompiledModel;
 use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
-use crate::simulate::{ModelSystem, Resolved, SimOptions, Simulator, eval_outputs, resolve};
+use crate::simulate::{
+    ModelSystem, Resolved, SimOptions, Simulator, eval_outputs, resolve, stops_within,
+};
 use crate::trajectory::Trajectory;
 
 /// The `2n`-dimensional system of two runs.
@@ -175,8 +177,7 @@ impl<'a> PairSimulator<'a> {
         let (t0, t1) = (rs[0].t0, rs[0].t1);
         let mut stops: Vec<f64> = rs
             .iter()
-            .flat_map(|r| r.schedule.breaks.iter().copied())
-            .filter(|&b| b > t0 && b < t1)
+            .flat_map(|r| stops_within(&r.schedule, t0, t1))
             .collect();
         stops.sort_by(f64::total_cmp);
         stops.dedup();

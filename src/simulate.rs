@@ -64,25 +64,20 @@ pub struct ModelSystem<'a> {
 impl<'a> ModelSystem<'a> {
     /// A system for `model` at parameters `p` with inputs `schedule`.
     pub fn new(model: &'a CompiledModel, p: &[f64], schedule: InputSchedule) -> ModelSystem<'a> {
-        let r0 = schedule.value_at(f64::NEG_INFINITY).to_vec();
-        let prepare = |k: &sinew_jit::Kernel| {
-            let mut e = k.evaluator();
-            e.input_mut(3).copy_from_slice(p);
-            e.input_mut(2).copy_from_slice(&r0);
-            e
-        };
-        ModelSystem {
+        let mut sys = ModelSystem {
             model,
-            rhs: prepare(&model.rhs),
-            mf: prepare(&model.mass_forcing),
-            jac: model.jacobian.as_ref().map(prepare),
-            schedule,
+            rhs: model.rhs.evaluator(),
+            mf: model.mass_forcing.evaluator(),
+            jac: model.jacobian.as_ref().map(|k| k.evaluator()),
+            schedule: InputSchedule::constant(Vec::new()),
             solver: model.mass_solver.clone(),
             xdot: vec![0.0; model.n_states()],
             col: vec![0.0; model.n_states()],
             sol: vec![0.0; model.n_states()],
             failure: None,
-        }
+        };
+        sys.reset(p, schedule);
+        sys
     }
 
     /// Makes the system ready for a new run at parameters `p` with inputs `schedule` (the kernels
@@ -384,7 +379,7 @@ impl<'a> Simulator<'a> {
 }
 
 /// The breaks strictly inside `(t0, t1)`.
-fn stops_within(s: &InputSchedule, t0: f64, t1: f64) -> Vec<f64> {
+pub(crate) fn stops_within(s: &InputSchedule, t0: f64, t1: f64) -> Vec<f64> {
     s.breaks
         .iter()
         .copied()
