@@ -10,10 +10,10 @@ use std::sync::OnceLock;
 use std::time::Instant;
 
 use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, OpCounts};
-use sinew_sym::{Expr, Node};
+use sinew_sym::{Expr, FxHashMap, Node};
 
 use crate::error::Error;
-use crate::explicit::explicit_rhs;
+use crate::explicit::{PIVOT_THRESHOLD, explicit_rhs, pivot_order};
 use crate::init::{InitError, InitOptions, levels, newton_with, residual_and_jacobian};
 use crate::linsolve::MassSolver;
 use crate::model::OdeModel;
@@ -70,12 +70,16 @@ pub struct RhsChecks {
     pub direct: usize,
     /// Number of block pivots (the block size).
     pub block: usize,
+    /// Number of threshold-test candidates: the block size minus one with static pivoting (the
+    /// block's rows eliminated in the order partial pivoting chose at the initial state), zero
+    /// when the kernel pivots by selects.
+    pub candidates: usize,
 }
 
 impl RhsChecks {
-    /// Length of the checks output.
+    /// Length of the checks output: direct pivots, block pivots, the block scale, candidates.
     pub fn len(&self) -> usize {
-        self.direct + self.block + usize::from(self.block > 0)
+        self.direct + self.block + usize::from(self.block > 0) + self.candidates
     }
 
     /// True when there is nothing to check (`M` is constant on its pivots).
@@ -84,8 +88,9 @@ impl RhsChecks {
     }
 
     /// Whether the in-kernel solve is trustworthy for these check values: every direct pivot
-    /// nonzero and finite, every block pivot above `b·ε·s`. False sends the caller to the numeric
-    /// solver, which names the singular row.
+    /// nonzero and finite, every block pivot above `b·ε·s`, and with static pivoting every pivot at
+    /// least `τ = 0.1` times the largest candidate below it. False sends the caller to the numeric
+    /// solver (partial pivoting), which also names a singular row.
     pub fn pass(&self, values: &[f64]) -> bool {
         self.pass_with(|i| values[i])
     }
@@ -103,8 +108,41 @@ impl RhsChecks {
         }
         let scale = value(self.direct + self.block);
         let tiny = scale * f64::EPSILON * self.block as f64;
-        scale.is_finite() && (self.direct..self.direct + self.block).all(|i| value(i) > tiny)
+        let first = self.direct + self.block + 1;
+        scale.is_finite()
+            && (self.direct..self.direct + self.block).all(|i| value(i) > tiny)
+            && (0..self.candidates)
+                .all(|k| value(self.direct + k) >= PIVOT_THRESHOLD * value(first + k))
     }
+}
+
+/// The static pivot order of the dense block of `M` (see [`crate::explicit`]): partial pivoting
+/// at `t = 0`, the model's initial state and parameter values, inputs zero. `None` (pivoting by
+/// selects in the kernel) when those values are missing or `M`'s block is singular there.
+fn static_pivot_order(model: &OdeModel, mass: &[Expr], plan: &MassSolver) -> Option<Vec<usize>> {
+    if model.initial_state.len() != model.n_states()
+        || model.parameter_values.len() != model.parameters.len()
+    {
+        return None;
+    }
+    let mut at: FxHashMap<Expr, f64> = FxHashMap::default();
+    at.insert(model.time, 0.0);
+    at.extend(model.inputs.iter().map(|&r| (r, 0.0)));
+    at.extend(
+        model
+            .states
+            .iter()
+            .copied()
+            .zip(model.initial_state.iter().copied()),
+    );
+    at.extend(
+        model
+            .parameters
+            .iter()
+            .copied()
+            .zip(model.parameter_values.iter().copied()),
+    );
+    pivot_order(&model.arena, mass, plan, |s| at.get(&s).copied())
 }
 
 /// One level of constraints compiled: `t, x, r, p → g (m), ∂g/∂x_dep (m × m, row-major)`.
@@ -182,16 +220,19 @@ impl CompiledModel {
         let mf = spec("mass_forcing", model)
             .output("m", flat_m.iter().copied())
             .output("f", model.forcing.iter().copied());
-        let explicit = explicit_rhs(a, &flat_m, &model.forcing, &mass_solver);
+        let order = static_pivot_order(model, &flat_m, &mass_solver);
+        let explicit = explicit_rhs(a, &flat_m, &model.forcing, &mass_solver, order.as_deref());
         let rhs_checks = RhsChecks {
             direct: explicit.direct_pivots.len(),
             block: explicit.block_pivots.len(),
+            candidates: explicit.block_candidates.len(),
         };
         let checks: Vec<Expr> = explicit
             .direct_pivots
             .iter()
             .chain(&explicit.block_pivots)
             .chain(&explicit.block_scale)
+            .chain(&explicit.block_candidates)
             .copied()
             .collect();
         let mut rhs = spec("rhs", model).output("xdot", explicit.xdot.iter().copied());

@@ -1,16 +1,25 @@
 //! The explicit right-hand side `ẋ = M⁻¹F` as expressions, so that one kernel computes `ẋ`.
 //!
 //! The solve follows the [`MassSolver`] plan: rows with a single unknown are solved by forward
-//! substitution, the dense remainder by Gaussian elimination with partial pivoting unrolled into
-//! the expression graph, the row swaps written as selects on `|a_rk| > |a_kk|` (a tournament that
-//! picks the first largest entry, as the numeric solver does). Structural zeros and ones of `M` fold
-//! away when the expressions are built, so the tutorial's 10 × 10 system becomes six substitutions
-//! and a 4 × 4 elimination of about 60 selects and 40 multiply-adds, all inside the kernel: no `M`
-//! written to memory, no solve in Rust.
+//! substitution, the dense remainder by Gaussian elimination unrolled into the expression graph.
+//! Structural zeros and ones of `M` fold away when the expressions are built, so the tutorial's
+//! 10 × 10 system becomes six substitutions and a 4 × 4 elimination of about 40 multiply-adds,
+//! all inside the kernel: no `M` written to memory, no solve in Rust.
 //!
-//! The kernel also returns the magnitudes of every pivot that is not a constant, and the largest
-//! magnitude in the dense block, so the caller can apply the numeric solver's singularity test
-//! (`|pivot| ≤ b·ε·max|M_block|`) and fall back to it for the error report.
+//! **Pivoting.** With a [`pivot_order`] (partial pivoting done once, numerically, at the model's
+//! initial state and parameters) the block rows are permuted up front and eliminated without
+//! branches: *static pivoting*, as sparse direct solvers refactorise with a fixed order. The kernel
+//! then returns, per step, `|pivot|` and the largest candidate below it, and the caller accepts
+//! the result only under the threshold test `|pivot| ≥ τ·max|candidates|` with
+//! [`PIVOT_THRESHOLD`] `τ = 0.1` (element growth at most `1 + 1/τ = 11` per step, the threshold
+//! pivoting of MA48 and UMFPACK). Where it fails the caller falls back to the numeric solver with
+//! partial pivoting, so accuracy never depends on the order chosen at `x₀`. Without an order (the
+//! block is singular or not finite at `x₀`) the row swaps are written as selects on
+//! `|a_rk| > |a_kk|`, a tournament that picks the first largest entry as the numeric solver does.
+//!
+//! Either way the kernel also returns the magnitudes of every pivot that is not a constant, and
+//! the largest magnitude in the dense block, so the caller can apply the numeric solver's
+//! singularity test (`|pivot| ≤ b·ε·max|M_block|`) and fall back to it for the error report.
 
 use sinew_sym::{Arena, Cmp, Expr, Func, Node};
 
@@ -24,20 +33,77 @@ pub(crate) struct ExplicitRhs {
     pub direct_pivots: Vec<Expr>,
     /// `|pivot|` of each elimination step of the dense block, in order.
     pub block_pivots: Vec<Expr>,
+    /// With static pivoting: `max |candidate|` below the pivot of each step but the last, for the
+    /// threshold test (empty with in-kernel pivoting).
+    pub block_candidates: Vec<Expr>,
     /// `max |M_block|`, the scale of the singularity test (absent without a dense block).
     pub block_scale: Option<Expr>,
+}
+
+/// The threshold `τ` of the static-pivoting test `|pivot| ≥ τ·max|candidates|`.
+pub(crate) const PIVOT_THRESHOLD: f64 = 0.1;
+
+/// The order in which partial pivoting picks the dense block's rows (indices into
+/// `plan.block_rows`), computed numerically with the entries of `M` evaluated by `value`; `None`
+/// when an entry cannot be evaluated or is not finite, or the block is singular there.
+pub(crate) fn pivot_order(
+    a: &Arena,
+    mass: &[Expr],
+    plan: &MassSolver,
+    value: impl Fn(Expr) -> Option<f64>,
+) -> Option<Vec<usize>> {
+    let n = (mass.len() as f64).sqrt() as usize;
+    let b = plan.block_rows.len();
+    let entries: Vec<Expr> = plan
+        .block_rows
+        .iter()
+        .flat_map(|&i| plan.block_cols.iter().map(move |&j| mass[i * n + j]))
+        .collect();
+    let mut m = a.eval_many(&entries, value).ok()?;
+    if m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let mut order: Vec<usize> = (0..b).collect();
+    for k in 0..b {
+        // the first largest candidate, as the tournament and the numeric solver pick it
+        let mut best = k;
+        for r in k + 1..b {
+            if m[r * b + k].abs() > m[best * b + k].abs() {
+                best = r;
+            }
+        }
+        if m[best * b + k] == 0.0 {
+            return None;
+        }
+        if best != k {
+            for c in 0..b {
+                m.swap(k * b + c, best * b + c);
+            }
+            order.swap(k, best);
+        }
+        let inv = 1.0 / m[k * b + k];
+        for r in k + 1..b {
+            let l = m[r * b + k] * inv;
+            for c in k + 1..b {
+                m[r * b + c] -= l * m[k * b + c];
+            }
+        }
+    }
+    Some(order)
 }
 
 fn is_constant(a: &Arena, e: Expr) -> bool {
     matches!(a.node(e), Node::Num(_))
 }
 
-/// Builds `ẋ = M⁻¹F` for the row-major `mass` (n × n) and `forcing` along `plan`.
+/// Builds `ẋ = M⁻¹F` for the row-major `mass` (n × n) and `forcing` along `plan`, with the block
+/// rows taken in `order` (static pivoting, see the module docs) or pivoted by selects.
 pub(crate) fn explicit_rhs(
     a: &Arena,
     mass: &[Expr],
     forcing: &[Expr],
     plan: &MassSolver,
+    order: Option<&[usize]>,
 ) -> ExplicitRhs {
     let n = forcing.len();
     let zero = a.int(0);
@@ -58,6 +124,7 @@ pub(crate) fn explicit_rhs(
             xdot,
             direct_pivots,
             block_pivots: Vec::new(),
+            block_candidates: Vec::new(),
             block_scale: None,
         };
     }
@@ -82,10 +149,25 @@ pub(crate) fn explicit_rhs(
         .map(|&e| a.func(Func::Abs, e))
         .reduce(|m, e| a.max(m, e))
         .expect("a nonempty block");
+    if let Some(order) = order {
+        let mut taken: Vec<Option<Vec<Expr>>> = rows.into_iter().map(Some).collect();
+        rows = order
+            .iter()
+            .map(|&i| taken[i].take().expect("order is a permutation"))
+            .collect();
+    }
     let mut block_pivots = Vec::with_capacity(b);
+    let mut block_candidates = Vec::new();
     let mut inverses = Vec::with_capacity(b);
     for k in 0..b {
-        for r in k + 1..b {
+        if order.is_some() {
+            let cand = rows[k + 1..]
+                .iter()
+                .map(|r| a.func(Func::Abs, r[k]))
+                .reduce(|m, e| a.max(m, e));
+            block_candidates.extend(cand);
+        }
+        for r in (k + 1..b).filter(|_| order.is_none()) {
             let (head, tail) = rows.split_at_mut(r);
             let (top, other) = (&mut head[k], &mut tail[0]);
             let (cand, cur) = (a.func(Func::Abs, other[k]), a.func(Func::Abs, top[k]));
@@ -123,6 +205,7 @@ pub(crate) fn explicit_rhs(
         xdot,
         direct_pivots,
         block_pivots,
+        block_candidates,
         block_scale: Some(scale),
     }
 }
@@ -147,7 +230,7 @@ mod tests {
             .map(|&e| !matches!(a.node(e), Node::Num(c) if c.is_zero()))
             .collect();
         let mut plan = MassSolver::new(3, &pattern).unwrap();
-        let e = explicit_rhs(&a, &mass, &forcing, &plan);
+        let e = explicit_rhs(&a, &mass, &forcing, &plan, None);
         assert_eq!(e.block_pivots.len(), 2);
         for &(xv, yv) in &[(1e-3, 2.0), (3.0, 0.5), (-2.0, -4.0)] {
             let vals = a
@@ -173,5 +256,47 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Static pivoting: the order chosen at `x = 10⁻³` takes the second block row first; the
+    /// branch-free solve in that order matches the numeric solver where the order is still good,
+    /// and the threshold test rejects it where the first row has become the far larger candidate.
+    #[test]
+    fn static_order_solves_and_its_threshold_test_rejects_a_bad_order() {
+        let a = Arena::new();
+        let (x, y) = (a.symbol("x"), a.symbol("y"));
+        let (one, zero) = (a.int(1), a.int(0));
+        let mass = vec![one, zero, zero, x, x, one, zero, one, y];
+        let forcing = vec![y, a.int(2), a.mul(x, y)];
+        let pattern: Vec<bool> = mass
+            .iter()
+            .map(|&e| !matches!(a.node(e), Node::Num(c) if c.is_zero()))
+            .collect();
+        let mut plan = MassSolver::new(3, &pattern).unwrap();
+        let at = |xv: f64, yv: f64| move |s: Expr| Some(if s == x { xv } else { yv });
+        let order = pivot_order(&a, &mass, &plan, at(1e-3, 2.0)).unwrap();
+        assert_eq!(order, vec![1, 0]);
+        let e = explicit_rhs(&a, &mass, &forcing, &plan, Some(&order));
+        assert_eq!(e.block_candidates.len(), 1);
+        for &(xv, yv, good) in &[(1e-3, 2.0, true), (3.0, 0.5, true), (20.0, 0.5, false)] {
+            let vals = a.eval_many(&e.xdot, at(xv, yv)).unwrap();
+            let pivot = a.eval_many(&e.block_pivots[..1], at(xv, yv)).unwrap()[0];
+            let cand = a.eval_many(&e.block_candidates, at(xv, yv)).unwrap()[0];
+            assert_eq!(pivot >= PIVOT_THRESHOLD * cand, good, "x = {xv}");
+            let m = [1.0, 0.0, 0.0, xv, xv, 1.0, 0.0, 1.0, yv];
+            let f = [yv, 2.0, xv * yv];
+            let mut want = [0.0; 3];
+            plan.solve(&m, &f, &mut want).unwrap();
+            for (g, w) in vals.iter().zip(want) {
+                // other pivots than the numeric solver's at x = 3 and 20: a few ulps of the
+                // growth factor (≤ 21 here) times O(1) values
+                assert!(
+                    (g - w).abs() <= 1e-12 * w.abs().max(1.0),
+                    "{vals:?} vs {want:?}"
+                );
+            }
+        }
+        // no order where the block is singular at the point
+        assert_eq!(pivot_order(&a, &mass, &plan, at(1.0, 1.0)), None);
     }
 }

@@ -229,6 +229,36 @@ pub(crate) fn schedule(f: &Function) -> Function {
             done[i] = true;
         }
     }
+    // Calls first: every call and the values its argument needs move, in demand order, ahead of
+    // the call-free rest. System V saves no float register across a call, so every value live
+    // across one is spilled and reloaded; with the calls up front only call results and the
+    // arguments of later calls are (the mechanics' hundreds of products no longer are).
+    let mut in_cone = vec![false; n];
+    for i in (0..n).rev() {
+        if rank[i] == 0
+            && matches!(
+                f.insts[i],
+                Inst::Call(..) | Inst::Call2(..) | Inst::SinCos(_)
+            )
+        {
+            in_cone[i] = true;
+        }
+        if in_cone[i] {
+            f.insts[i].for_each_arg(|a| in_cone[a.index()] = true);
+        }
+    }
+    // `cos.of` follows its sincos wherever that goes.
+    for i in 0..n {
+        if let Inst::CosOf(s) = f.insts[i] {
+            in_cone[i] = in_cone[s.index()];
+        }
+    }
+    let order: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|&i| in_cone[i])
+        .chain(order.iter().copied().filter(|&i| !in_cone[i]))
+        .collect();
     let mut b = Builder::new();
     let mut map: Vec<Option<Value>> = vec![None; n];
     for &i in &order {
