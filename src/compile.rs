@@ -92,7 +92,25 @@ impl RhsChecks {
     /// least `τ = 0.1` times the largest candidate below it. False sends the caller to the numeric
     /// solver (partial pivoting), which also names a singular row.
     pub fn pass(&self, values: &[f64]) -> bool {
-        self.pass_with(|i| values[i])
+        // The same tests as `pass_with`, on slices (called once per right-hand side).
+        let (direct, rest) = values[..self.len()].split_at(self.direct);
+        if !direct.iter().all(|&p| p > 0.0 && p.is_finite()) {
+            return false;
+        }
+        if self.block == 0 {
+            return true;
+        }
+        let (pivots, rest) = rest.split_at(self.block);
+        let (scale, candidates) = (rest[0], &rest[1..]);
+        let tiny = scale * f64::EPSILON * self.block as f64;
+        let mut ok = scale.is_finite();
+        for &p in pivots {
+            ok &= p > tiny;
+        }
+        for (&p, &c) in pivots.iter().zip(candidates) {
+            ok &= p >= PIVOT_THRESHOLD * c;
+        }
+        ok
     }
 
     /// [`RhsChecks::pass`] reading check `i` as `value(i)` (one lane of a two-lane output).

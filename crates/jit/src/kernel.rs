@@ -491,6 +491,26 @@ impl Evaluator {
     /// function. No checks: the buffers were sized at construction.
     pub fn run(&mut self) {
         let k = &self.kernel.inner;
+        if !self.stale && self.inputs.len() < STACK_TABLE && self.outputs.len() <= STACK_TABLE {
+            // The hot path (cache valid, small tables): the pointer tables filled by plain loops.
+            let mut it = [ptr::null::<f64>(); STACK_TABLE];
+            for (slot, a) in it.iter_mut().zip(&self.inputs) {
+                *slot = a.as_ptr();
+            }
+            it[self.inputs.len()] = self.cache.as_ptr();
+            let mut ot = [ptr::null_mut::<f64>(); STACK_TABLE];
+            for (slot, a) in ot.iter_mut().zip(&mut self.outputs) {
+                *slot = a.as_mut_ptr();
+            }
+            let scratch = self.scratch.as_mut_ptr();
+            for chunk in &k.main {
+                // SAFETY: as for `run`: the tables point at this evaluator's buffers, allocated
+                // with the declared lengths and never resized, the cache is valid (not stale),
+                // and no output buffer overlaps an input.
+                unsafe { chunk(it.as_ptr(), ot.as_ptr() as *const *mut f64, scratch) }
+            }
+            return;
+        }
         let prelude: &[RawKernelFn] = if self.stale { &k.prelude } else { &[] };
         self.stale = false;
         let ins = self.inputs.iter().map(|a| a.as_ptr());

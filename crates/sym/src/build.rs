@@ -3,8 +3,9 @@
 //! The forms are cheap and always valid where the expression is defined: sums and products are
 //! flattened and sorted by id with numeric constants folded exactly; like terms (`2x + 3x → 5x`) and
 //! powers of a common base (`x·x → x²`) are collected; identities `x+0`, `x·1`, `x·0`, `x⁰`, `x¹`,
-//! `−(−x)`, `(xᵃ)ⁿ → xᵃⁿ` and `(xy)ⁿ → xⁿyⁿ` (integer `n`) are applied. Nothing expensive (no
-//! trigonometric simplification, no expansion): sharing and CSE do that work downstream.
+//! `−(−x)`, `(xᵃ)ⁿ → xᵃⁿ` and `(xy)ⁿ → xⁿyⁿ` (integer `n`) are applied, and in sums the
+//! Pythagorean identity `a·R·sin²x + b·R·cos²x → b·R + (a − b)·R·sin²x`. Nothing expensive (no
+//! other trigonometric simplification, no expansion): sharing and CSE do that work downstream.
 
 use crate::arena::Arena;
 use crate::hash::FxHashMap;
@@ -99,6 +100,9 @@ impl Arena {
                 None => push(t, &mut constant),
             }
         }
+        if acc.len() >= 2 {
+            constant = constant + self.pythagoras(&mut acc);
+        }
         let mut out: Vec<Expr> = Vec::with_capacity(acc.len() + 1);
         for (rest, c) in acc {
             if !c.is_zero() {
@@ -113,6 +117,83 @@ impl Arena {
             0 => self.number(constant_zero_like(constant)),
             1 => out[0],
             _ => self.intern(Node::Add(out.into_boxed_slice())),
+        }
+    }
+
+    /// `a·R·sin²x + b·R·cos²x → b·R + (a − b)·R·sin²x` on the collected terms of a sum, repeated
+    /// until no pair is left: the Pythagorean identity, where it removes a term. Kinematics produces
+    /// these pairs whenever an inertia or a length is expressed across rotated frames; SymPy's
+    /// exported equations have them simplified, ours would otherwise carry them into the kernels.
+    /// Each rewrite removes a `cos²` factor, so the loop ends. Returns the constant produced where
+    /// `R = 1`.
+    fn pythagoras(&self, acc: &mut Vec<(Expr, Number)>) -> Number {
+        let two = self.int(2);
+        // The (x, R) of a term R·sin²x, for every term that has a sin² factor.
+        let sin2 = |rest: Expr| -> Option<(Expr, Expr)> {
+            let is_sin2 = |f: Expr| {
+                self.with_node(f, |n| match *n {
+                    Node::Pow(b, e) if e == two => self.with_node(b, |m| match *m {
+                        Node::Func(Func::Sin, x) => Some(x),
+                        _ => None,
+                    }),
+                    _ => None,
+                })
+            };
+            if let Some(x) = is_sin2(rest) {
+                return Some((x, self.int(1)));
+            }
+            let factors = self.with_node(rest, |n| match n {
+                Node::Mul(xs) => Some(xs.clone()),
+                _ => None,
+            })?;
+            let (k, x) = factors
+                .iter()
+                .enumerate()
+                .find_map(|(k, &f)| is_sin2(f).map(|x| (k, x)))?;
+            let others = factors
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != k)
+                .map(|(_, &f)| f);
+            Some((x, self.product(others)))
+        };
+        let has_sin2 = |rest: Expr| {
+            self.with_node(rest, |n| match n {
+                Node::Pow(..) => true,
+                Node::Mul(xs) => xs
+                    .iter()
+                    .any(|&f| self.with_node(f, |m| matches!(m, Node::Pow(_, e) if *e == two))),
+                _ => false,
+            })
+        };
+        let mut constant = Number::ZERO;
+        if !acc.iter().any(|&(r, _)| has_sin2(r)) {
+            return constant;
+        }
+        'rewrite: loop {
+            for i in 0..acc.len() {
+                let Some((x, r)) = sin2(acc[i].0) else {
+                    continue;
+                };
+                let cos2 = self.pow(self.func(Func::Cos, x), two);
+                let partner = self.product([r, cos2]);
+                let Some(j) = acc.iter().position(|&(t, _)| t == partner) else {
+                    continue;
+                };
+                let (a, b) = (acc[i].1, acc[j].1);
+                acc[i].1 = a + (-b);
+                acc.remove(j);
+                if let Some(n) = self.as_number(r) {
+                    constant = constant + b * n;
+                } else {
+                    match acc.iter().position(|&(t, _)| t == r) {
+                        Some(k) => acc[k].1 = acc[k].1 + b,
+                        None => acc.push((r, b)),
+                    }
+                }
+                continue 'rewrite;
+            }
+            return constant;
         }
     }
 

@@ -127,3 +127,33 @@ fn metrics_count_tree_and_dag() {
     // tree ops: T(k+1) = 3 + 2 T(k), T(0) = 0 -> T(k) = 3 (2^k - 1)
     assert_eq!(m.tree_ops, 3 * ((1u64 << 40) - 1));
 }
+
+/// The Pythagorean identity in sums: equal coefficients cancel to the common rest, nested pairs
+/// (an inertia expressed across two rotations) collapse completely, unequal ones keep one `sin²`.
+#[test]
+fn sums_apply_the_pythagorean_identity() {
+    let a = Arena::new();
+    let (x, y, m, l) = (a.dynamic("x"), a.dynamic("y"), a.symbol("m"), a.symbol("l"));
+    let s2 = |v| a.powi(a.sin(v), 2);
+    let c2 = |v| a.powi(a.cos(v), 2);
+    let ml2 = a.mul(m, a.powi(l, 2));
+    // m·l²·sin²x + m·l²·cos²x = m·l²
+    assert_eq!(a.add(a.mul(ml2, s2(x)), a.mul(ml2, c2(x))), ml2);
+    // (1/12)m l² (cos²y + sin²y cos²x + sin²y sin²x) + (1/4) m l² = (1/3) m l²
+    let twelfth = a.rational(1, 12).unwrap();
+    let inner = a.sum([c2(y), a.mul(s2(y), c2(x)), a.mul(s2(y), s2(x))]);
+    let expanded = a.sum([
+        a.mul(a.mul(twelfth, ml2), c2(y)),
+        a.mul(a.mul(twelfth, ml2), a.mul(s2(y), c2(x))),
+        a.mul(a.mul(twelfth, ml2), a.mul(s2(y), s2(x))),
+        a.mul(a.rational(1, 4).unwrap(), ml2),
+    ]);
+    assert_eq!(expanded, a.mul(a.rational(1, 3).unwrap(), ml2));
+    assert_eq!(inner, a.int(1));
+    // 2 sin²x + 3 cos²x = 3 − sin²x
+    let mixed = a.add(a.mul(a.int(2), s2(x)), a.mul(a.int(3), c2(x)));
+    assert_eq!(mixed, a.sub(a.int(3), s2(x)));
+    // a lone sin² or cos² term, or a pair with different rests, is left alone
+    assert!(matches!(a.node(a.add(s2(x), c2(y))), Node::Add(xs) if xs.len() == 2));
+    assert!(matches!(a.node(a.add(a.mul(m, s2(x)), c2(x))), Node::Add(xs) if xs.len() == 2));
+}
