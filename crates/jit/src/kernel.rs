@@ -507,7 +507,7 @@ impl Evaluator {
                 // SAFETY: as for `run`: the tables point at this evaluator's buffers, allocated
                 // with the declared lengths and never resized, the cache is valid (not stale),
                 // and no output buffer overlaps an input.
-                unsafe { chunk(it.as_ptr(), ot.as_ptr() as *const *mut f64, scratch) }
+                unsafe { chunk(it.as_ptr(), ot.as_ptr(), scratch) }
             }
             return;
         }
