@@ -92,45 +92,49 @@ impl RhsChecks {
     /// least `τ = 0.1` times the largest candidate below it. False sends the caller to the numeric
     /// solver (partial pivoting), which also names a singular row.
     pub fn pass(&self, values: &[f64]) -> bool {
-        // The same tests as `pass_with`, on slices (called once per right-hand side).
-        let (direct, rest) = values[..self.len()].split_at(self.direct);
-        if !direct.iter().all(|&p| p > 0.0 && p.is_finite()) {
-            return false;
-        }
+        // `pass_with` on a slice, by iterators (no per-element bounds checks).
+        let (direct, rest) = values.split_at(self.direct);
+        let mut ok = direct
+            .iter()
+            .fold(true, |ok, &p| ok & (p > 0.0) & (p < f64::INFINITY));
         if self.block == 0 {
-            return true;
+            return ok;
         }
         let (pivots, rest) = rest.split_at(self.block);
-        let (scale, candidates) = (rest[0], &rest[1..]);
-        let tiny = scale * f64::EPSILON * self.block as f64;
-        let mut ok = scale.is_finite();
-        for &p in pivots {
-            ok &= p > tiny;
-        }
-        for (&p, &c) in pivots.iter().zip(candidates) {
-            ok &= p >= PIVOT_THRESHOLD * c;
-        }
-        ok
+        let (scale, candidates) = (rest[0], &rest[1..1 + self.candidates]);
+        let tiny = scale * (f64::EPSILON * self.block as f64);
+        ok &= scale < f64::INFINITY;
+        ok &= pivots.iter().fold(true, |ok, &p| ok & (p > tiny));
+        pivots
+            .iter()
+            .zip(candidates)
+            .fold(ok, |ok, (&p, &c)| ok & (p >= PIVOT_THRESHOLD * c))
     }
 
     /// [`RhsChecks::pass`] reading check `i` as `value(i)` (one lane of a two-lane output).
+    /// Plain float compares (NaN fails every one), combined without branches: this runs once per
+    /// right-hand side.
+    #[inline]
     pub fn pass_with(&self, value: impl Fn(usize) -> f64) -> bool {
-        if !(0..self.direct).all(|i| {
+        let (d, b) = (self.direct, self.block);
+        let mut ok = true;
+        for i in 0..d {
             let p = value(i);
-            p > 0.0 && p.is_finite()
-        }) {
-            return false;
+            ok &= (p > 0.0) & (p < f64::INFINITY);
         }
-        if self.block == 0 {
-            return true;
+        if b == 0 {
+            return ok;
         }
-        let scale = value(self.direct + self.block);
-        let tiny = scale * f64::EPSILON * self.block as f64;
-        let first = self.direct + self.block + 1;
-        scale.is_finite()
-            && (self.direct..self.direct + self.block).all(|i| value(i) > tiny)
-            && (0..self.candidates)
-                .all(|k| value(self.direct + k) >= PIVOT_THRESHOLD * value(first + k))
+        let scale = value(d + b);
+        let tiny = scale * (f64::EPSILON * b as f64);
+        ok &= scale < f64::INFINITY;
+        for i in d..d + b {
+            ok &= value(i) > tiny;
+        }
+        for k in 0..self.candidates {
+            ok &= value(d + k) >= PIVOT_THRESHOLD * value(d + b + 1 + k);
+        }
+        ok
     }
 }
 
@@ -409,5 +413,42 @@ impl CompiledModel {
     /// Number of parameters.
     pub fn n_parameters(&self) -> usize {
         self.parameter_names.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The slice and per-lane forms of the pivot test agree on every mix of ordinary, tiny, zero,
+    /// infinite and NaN check values, and each test rejects what it should.
+    #[test]
+    fn pivot_checks_agree_and_reject() {
+        let c = RhsChecks {
+            direct: 2,
+            block: 3,
+            candidates: 2,
+        };
+        // direct (2), pivots (3), scale, candidates (2)
+        let good = [1.0, 2.0, 0.5, 0.4, 0.3, 1.0, 0.6, 0.9];
+        assert!(c.pass(&good));
+        let specials = [0.0, -1.0, 1e-300, f64::INFINITY, f64::NAN, 10.0];
+        let mut seen_fail = 0;
+        for i in 0..good.len() {
+            for &s in &specials {
+                let mut v = good;
+                v[i] = s;
+                let (a, b) = (c.pass(&v), c.pass_with(|k| v[k]));
+                assert_eq!(a, b, "{v:?}");
+                seen_fail += usize::from(!a);
+            }
+        }
+        // a zero/negative/NaN/∞ direct pivot, a pivot at rounding level of the scale, an ∞ or
+        // NaN scale, a pivot below τ = 0.1 of its candidate: each rejected
+        assert!(!c.pass(&[0.0, 2.0, 0.5, 0.4, 0.3, 1.0, 0.6, 0.9]));
+        assert!(!c.pass(&[1.0, 2.0, 1e-17, 0.4, 0.3, 1.0, 0.6, 0.9]));
+        assert!(!c.pass(&[1.0, 2.0, 0.5, 0.4, 0.3, f64::NAN, 0.6, 0.9]));
+        assert!(!c.pass(&[1.0, 2.0, 0.5, 0.04, 0.3, 1.0, 0.6, 0.9]));
+        assert!(seen_fail > 10);
     }
 }

@@ -216,20 +216,24 @@ mod tests {
 
     /// A 3 × 3 system with one direct row and a 2 × 2 block whose first column starts small, so the
     /// pivoting select must swap: compare with the numeric solver at points where either row wins.
-    #[test]
-    fn symbolic_solve_matches_the_numeric_solver() {
-        let a = Arena::new();
+    /// `M = [[1, 0, 0], [x, x, 1], [0, 1, y]]`, `F = [y, 2, x·y]`: one direct row and a 2 × 2 block.
+    fn three_by_three(a: &Arena) -> (Expr, Expr, Vec<Expr>, Vec<Expr>, MassSolver) {
         let (x, y) = (a.symbol("x"), a.symbol("y"));
-        let one = a.int(1);
-        let zero = a.int(0);
-        // M = [[1, 0, 0], [x, x, 1], [0, 1, y]], F = [y, 2, x*y]
+        let (one, zero) = (a.int(1), a.int(0));
         let mass = vec![one, zero, zero, x, x, one, zero, one, y];
         let forcing = vec![y, a.int(2), a.mul(x, y)];
         let pattern: Vec<bool> = mass
             .iter()
             .map(|&e| !matches!(a.node(e), Node::Num(c) if c.is_zero()))
             .collect();
-        let mut plan = MassSolver::new(3, &pattern).unwrap();
+        let plan = MassSolver::new(3, &pattern).unwrap();
+        (x, y, mass, forcing, plan)
+    }
+
+    #[test]
+    fn symbolic_solve_matches_the_numeric_solver() {
+        let a = Arena::new();
+        let (x, y, mass, forcing, mut plan) = three_by_three(&a);
         let e = explicit_rhs(&a, &mass, &forcing, &plan, None);
         assert_eq!(e.block_pivots.len(), 2);
         for &(xv, yv) in &[(1e-3, 2.0), (3.0, 0.5), (-2.0, -4.0)] {
@@ -264,15 +268,7 @@ mod tests {
     #[test]
     fn static_order_solves_and_its_threshold_test_rejects_a_bad_order() {
         let a = Arena::new();
-        let (x, y) = (a.symbol("x"), a.symbol("y"));
-        let (one, zero) = (a.int(1), a.int(0));
-        let mass = vec![one, zero, zero, x, x, one, zero, one, y];
-        let forcing = vec![y, a.int(2), a.mul(x, y)];
-        let pattern: Vec<bool> = mass
-            .iter()
-            .map(|&e| !matches!(a.node(e), Node::Num(c) if c.is_zero()))
-            .collect();
-        let mut plan = MassSolver::new(3, &pattern).unwrap();
+        let (x, y, mass, forcing, mut plan) = three_by_three(&a);
         let at = |xv: f64, yv: f64| move |s: Expr| Some(if s == x { xv } else { yv });
         let order = pivot_order(&a, &mass, &plan, at(1e-3, 2.0)).unwrap();
         assert_eq!(order, vec![1, 0]);
