@@ -268,7 +268,7 @@ mod tests {
     #[test]
     fn static_order_solves_and_its_threshold_test_rejects_a_bad_order() {
         let a = Arena::new();
-        let (x, y, mass, forcing, mut plan) = three_by_three(&a);
+        let (x, _, mass, forcing, mut plan) = three_by_three(&a);
         let at = |xv: f64, yv: f64| move |s: Expr| Some(if s == x { xv } else { yv });
         let order = pivot_order(&a, &mass, &plan, at(1e-3, 2.0)).unwrap();
         assert_eq!(order, vec![1, 0]);
