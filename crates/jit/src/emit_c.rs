@@ -25,10 +25,12 @@ static inline double sinew_fmax(double a, double b) {
 static inline double sinew_sign(double x) {
     return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);
 }
-/* Inverse hyperbolic functions as Rust's f64 methods compute them. */
+/* asinh as sinew_sym::asinh, acosh and atanh as Rust's f64 methods compute them. */
 static inline double sinew_asinh(double x) {
-    double ax = fabs(x), ix = 1.0 / ax;
-    return copysign(log1p(ax + ax / (hypot(1.0, ix) + ix)), x);
+    double ax = fabs(x), t = ax * ax;
+    double r = ax > 268435456.0 ? log(ax) + 0.6931471805599453
+                                : log1p(ax + t / (1.0 + sqrt(1.0 + t)));
+    return copysign(r, x);
 }
 static inline double sinew_acosh(double x) {
     return x < 1.0 ? NAN : log(x + sqrt(x - 1.0) * sqrt(x + 1.0));
@@ -47,7 +49,7 @@ static inline double sinew_atanh(double x) {
 /// Compiled with `-O2 -ffp-contract=off` (and without `-ffast-math`) against glibc's libm, results
 /// equal the JIT's bit for bit: the same operations in the same order, the same libm calls
 /// (`sincos` pairs are emitted as `sin` and `cos`, which gcc merges), and helpers reproducing
-/// Rust's `asinh`/`acosh`/`atanh`.
+/// [`sinew_sym::asinh`] and Rust's `acosh`/`atanh`.
 pub fn emit_c(ir: &Ir) -> String {
     let name = ir.name();
     let mut s = String::new();

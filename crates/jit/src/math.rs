@@ -1,5 +1,6 @@
-//! The math functions compiled code calls: `extern "C"` wrappers of Rust's `f64` methods, so the JIT
-//! computes exactly what the interpreter and the symbolic core compute.
+//! The math functions compiled code calls: `extern "C"` wrappers of Rust's `f64` methods (and of
+//! [`sinew_sym::asinh`]), so the JIT computes exactly what the interpreter and the symbolic core
+//! compute.
 
 use crate::op::{MathFn, MathFn2};
 
@@ -13,8 +14,13 @@ wrappers! {
     sinew_sin => sin, sinew_cos => cos, sinew_tan => tan,
     sinew_asin => asin, sinew_acos => acos, sinew_atan => atan,
     sinew_sinh => sinh, sinew_cosh => cosh, sinew_tanh => tanh,
-    sinew_asinh => asinh, sinew_acosh => acosh, sinew_atanh => atanh,
+    sinew_acosh => acosh, sinew_atanh => atanh,
     sinew_exp => exp, sinew_log => ln,
+}
+
+/// [`sinew_sym::asinh`], Sinew's own (cheaper) `asinh`.
+extern "C" fn sinew_asinh(x: f64) -> f64 {
+    sinew_sym::asinh(x)
 }
 
 extern "C" fn sinew_pow(a: f64, b: f64) -> f64 {

@@ -210,7 +210,7 @@ impl MathFn {
             MathFn::Sinh => x.sinh(),
             MathFn::Cosh => x.cosh(),
             MathFn::Tanh => x.tanh(),
-            MathFn::Asinh => x.asinh(),
+            MathFn::Asinh => sinew_sym::asinh(x),
             MathFn::Acosh => x.acosh(),
             MathFn::Atanh => x.atanh(),
             MathFn::Exp => x.exp(),

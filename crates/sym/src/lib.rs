@@ -41,6 +41,6 @@ pub use eval::{Binding, pow_f64};
 pub use hash::{FxHashMap, FxHashSet, FxHasher};
 pub use linear::Linear;
 pub use metrics::Metrics;
-pub use node::{Cmp, Expr, Func, Func2, Name, Node, sign};
+pub use node::{Cmp, Expr, Func, Func2, Name, Node, asinh, sign};
 pub use number::Number;
 pub use ops::{Ex, Operand};

@@ -99,7 +99,7 @@ impl Func {
             Func::Sinh => x.sinh(),
             Func::Cosh => x.cosh(),
             Func::Tanh => x.tanh(),
-            Func::Asinh => x.asinh(),
+            Func::Asinh => asinh(x),
             Func::Acosh => x.acosh(),
             Func::Atanh => x.atanh(),
             Func::Exp => x.exp(),
@@ -109,6 +109,25 @@ impl Func {
         }
     }
 }
+
+/// `asinh x` as Sinew evaluates it everywhere (interpreter, JIT, C emitter):
+/// `copysign(ln_1p(|x| + x²/(1 + √(1 + x²))), x)`, and `copysign(ln|x| + ln 2, x)` for
+/// `|x| > 2²⁸` (fdlibm's split; within 2 ulp of the exact value, checked against `f64::asinh` in
+/// the tests). About half the work of `f64::asinh`, which calls `hypot` and `ln_1p`: it is the
+/// DeGroote force–velocity curve's one expensive call.
+pub fn asinh(x: f64) -> f64 {
+    let ax = x.abs();
+    let r = if ax > ASINH_BIG {
+        ax.ln() + std::f64::consts::LN_2
+    } else {
+        let t = ax * ax;
+        (ax + t / (1.0 + (1.0 + t).sqrt())).ln_1p()
+    };
+    r.copysign(x)
+}
+
+/// `2²⁸`: beyond it `√(1 + x²) = |x|` to double precision and `asinh x = ln 2|x|`.
+const ASINH_BIG: f64 = 268_435_456.0;
 
 /// `sign(x)` with `sign(±0) = 0` and `sign(NaN) = NaN`, as SymPy's `sign` on reals.
 pub fn sign(x: f64) -> f64 {
