@@ -44,7 +44,7 @@ enum MethodArg {
 enum Command {
     /// Simulate a model over a scenario and write the trajectory.
     Simulate {
-        /// The model file (sympy-ode/1 JSON).
+        /// The model file (sympy-ode/1 JSON), or `@tutorial` for the tutorial model derived natively.
         model: PathBuf,
         /// Scenario JSON: t_span, t_eval, initial_state, parameter_values, input_schedule.
         #[arg(long)]
@@ -70,7 +70,7 @@ enum Command {
     },
     /// Evaluate M, F, xdot and the outputs at given points.
     Eval {
-        /// The model file.
+        /// The model file, or `@tutorial` for the tutorial model derived natively.
         model: PathBuf,
         /// JSON list of {"t", "x", "r", optional "p"}.
         #[arg(long)]
@@ -81,7 +81,7 @@ enum Command {
     },
     /// Make the initial state consistent with the constraints and print it.
     Init {
-        /// The model file.
+        /// The model file, or `@tutorial` for the tutorial model derived natively.
         model: PathBuf,
         /// Scenario with initial_state / parameter_values to start from.
         #[arg(long)]
@@ -89,7 +89,7 @@ enum Command {
     },
     /// Time parsing, lowering, compiling, kernel evaluation and (with a scenario) simulation.
     Bench {
-        /// The model file.
+        /// The model file, or `@tutorial` for the tutorial model derived natively.
         model: PathBuf,
         /// Scenario to simulate.
         #[arg(long)]
@@ -109,7 +109,7 @@ enum Command {
     },
     /// Print the model's kernels as a standalone C file.
     EmitC {
-        /// The model file.
+        /// The model file, or `@tutorial` for the tutorial model derived natively.
         model: PathBuf,
     },
 }
@@ -168,9 +168,18 @@ fn method(m: MethodArg) -> Method {
     }
 }
 
+/// The model argument naming the built-in tutorial model instead of a file.
+const TUTORIAL: &str = "@tutorial";
+
+/// The model of a `MODEL` argument (a file, or [`TUTORIAL`]: the tutorial's arm-and-lever model
+/// derived natively) and the seconds it took to read or derive.
 fn load(path: &Path) -> Result<(OdeModel, f64), Fail> {
     let start = Instant::now();
-    let model = load_model(path)?;
+    let model = if path == Path::new(TUTORIAL) {
+        sinew::tutorial::arm_lever()?.0
+    } else {
+        load_model(path)?
+    };
     Ok((model, start.elapsed().as_secs_f64()))
 }
 

@@ -39,9 +39,17 @@ fn floats(v: &Value) -> Vec<f64> {
 }
 
 /// `sinew eval` at every check point: xdot and outputs to relative 1e-12 against the 50-digit
-/// reference (same reasoning as the library test: a few hundred roundings, well-conditioned solve).
+/// reference (same reasoning as the library test: a few hundred roundings, well-conditioned solve),
+/// for SymPy's exported file and for the model derived natively (`@tutorial`).
 #[test]
 fn eval_matches_reference_points() {
+    let file = data("arm_lever.json");
+    for model in [file.to_str().unwrap(), "@tutorial"] {
+        eval_matches_reference_points_for(model);
+    }
+}
+
+fn eval_matches_reference_points_for(model: &str) {
     let c = checks();
     let pts: Vec<Value> = c["points"]
         .as_array()
@@ -50,12 +58,7 @@ fn eval_matches_reference_points() {
         .map(|p| json!({"t": p["t"], "x": p["x"], "r": p["r"]}))
         .collect();
     let file = tmp("points.json", &Value::Array(pts).to_string());
-    let out = sinew(&[
-        "eval",
-        data("arm_lever.json").to_str().unwrap(),
-        "--points",
-        file.to_str().unwrap(),
-    ]);
+    let out = sinew(&["eval", model, "--points", file.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",
@@ -69,14 +72,14 @@ fn eval_matches_reference_points() {
         for (i, (h, w)) in have.iter().zip(&want).enumerate() {
             assert!(
                 (h - w).abs() <= 1e-12 * w.abs().max(1e-8 * scale),
-                "point {k} xdot[{i}]: {h} vs {w}"
+                "{model} point {k} xdot[{i}]: {h} vs {w}"
             );
         }
         for (name, w) in p["reference"]["outputs"].as_object().unwrap() {
             let (h, w) = (g["outputs"][name].as_f64().unwrap(), w.as_f64().unwrap());
             assert!(
                 (h - w).abs() <= 1e-12 * w.abs().max(1e-12),
-                "point {k} {name}: {h} vs {w}"
+                "{model} point {k} {name}: {h} vs {w}"
             );
         }
     }
