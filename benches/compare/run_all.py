@@ -8,14 +8,12 @@ trajectory (``tests/data/arm_lever_checks.json``) and Sinew's speed-up ratios::
     pip install sympy scipy numpy casadi pydiffsol
     python3 benches/compare/run_all.py [--repeat N] [--skip-scipy]
 
-Sinew: ``sinew simulate`` (DOPRI5) at each tolerance, ``--repeat`` times; its time is the median
-of the ``timing.integrate_s`` the binary reports (the integration with its dense output at the
-301 samples; parsing and compiling are excluded, as the other tools' model building is, and so is
-the evaluation of the model's 8 named outputs at the samples, which the other tools do not
-compute). ``sinew bench --scenario`` gives the median of 21 in-process runs of the whole
-``sinew::simulate`` (outputs included) at the default tolerances. The ratios compare
-Sinew with each tool at the loosest tolerance where the tool's error is ≤ 1e-5 (Sinew at its own
-loosest such tolerance) and at equal ``rtol = 1e-6``.
+Sinew: DOPRI5 on SymPy's export and on the natively derived model (``@tutorial``) at each
+tolerance; its time is ``sinew bench``'s median of 21 warm in-process runs of ``sinew::simulate``
+(states only, dense output at the 301 samples; parsing and compiling excluded, as the other tools'
+model building is), its error from one ``sinew simulate``. The ratios compare Sinew with each tool
+at the fastest run whose error is ≤ 1e-5 (Sinew at its own fastest such run), at equal
+``rtol = 1e-6``, and, for SciPy, with Sinew's fastest run at least as accurate as SciPy's.
 """
 import argparse
 import json
@@ -40,31 +38,35 @@ def python(script, *args):
     return out
 
 
-def sinew_runs(sc, repeat):
-    """Sinew DOPRI5 at each tolerance of ``arm_lever_model.RTOLS`` (``atol = rtol / 100``)."""
+SINEW_RTOLS = (1e-4, 3e-5, 2e-5, 1e-5, 1e-6, 1e-7, 1e-8)
+SINEW_MODELS = (('sinew dopri5', str(alm.MODEL)), ('sinew native', '@tutorial'))
+
+
+def sinew_runs(sc):
+    """Sinew DOPRI5 at each of ``SINEW_RTOLS`` (``atol = rtol / 100``), on SymPy's export and on the
+    model derived natively (``@tutorial``). Time: ``sinew bench --json``'s in-process median of 21
+    warm ``sinew::simulate`` runs, states only (the other tools are timed warm and in-process too,
+    and compute no outputs); error and nfev from one ``sinew simulate``."""
     ref = np.array(sc['x'])
     keys = ('t_span', 't_eval', 'initial_state', 'parameter_values', 'input_schedule')
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         path = pathlib.Path(tmp) / 'biceps_pulse.json'
         path.write_text(json.dumps({k: sc[k] for k in keys}))
-        for rtol in alm.RTOLS:
-            times, doc = [], None
-            for _ in range(repeat):
-                out = subprocess.run(
-                    [str(SINEW), 'simulate', str(alm.MODEL), '--scenario', str(path),
-                     '--rtol', repr(rtol), '--atol', repr(rtol / 100), '--out', '-'],
-                    check=True, capture_output=True, text=True).stdout
-                doc = json.loads(out)
-                times.append(doc['timing']['integrate_s'])
-            rows.append({'tool': 'sinew dopri5', 'rtol': rtol, 'atol': rtol / 100,
-                         'time_s': float(np.median(times)),
-                         'error': float(np.max(np.abs(np.array(doc['x']) - ref))),
-                         'nfev': doc['stats']['nfev']})
-        bench = json.loads(subprocess.run(
-            [str(SINEW), 'bench', str(alm.MODEL), '--scenario', str(path), '--json'],
-            check=True, capture_output=True, text=True).stdout)
-    return rows, bench
+        for tool, model in SINEW_MODELS:
+            for rtol in SINEW_RTOLS:
+                tol = ['--rtol', repr(rtol), '--atol', repr(rtol / 100)]
+                doc = json.loads(subprocess.run(
+                    [str(SINEW), 'simulate', model, '--scenario', str(path), *tol, '--out', '-'],
+                    check=True, capture_output=True, text=True).stdout)
+                bench = json.loads(subprocess.run(
+                    [str(SINEW), 'bench', model, '--scenario', str(path), *tol, '--json'],
+                    check=True, capture_output=True, text=True).stdout)
+                rows.append({'tool': tool, 'rtol': rtol, 'atol': rtol / 100,
+                             'time_s': bench['simulate_states_only_s'],
+                             'error': float(np.max(np.abs(np.array(doc['x']) - ref))),
+                             'nfev': doc['stats']['nfev'], 'bench': bench})
+    return rows
 
 
 def scipy_runs(repeat):
@@ -99,7 +101,8 @@ def main():
         sys.exit(f'{SINEW} not found: run `cargo build --release -j2 -p sinew-cli` first')
     sc = alm.scenario('biceps_pulse')
     ref = np.array(sc['x'])
-    rows, bench = sinew_runs(sc, args.repeat)
+    rows = sinew_runs(sc)
+    bench = next(r for r in rows if r['tool'] == 'sinew dopri5' and r['rtol'] == 1e-6)['bench']
     rows += json.loads(python('casadi_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
     rows += json.loads(python('diffsol_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
     scipy = []
@@ -123,8 +126,14 @@ def main():
           f"{bench['simulate_s'] * 1e3:.4f} ms; (M, F) eval {bench['eval_ns']['mass_forcing']:.0f}"
           f" ns, rhs {bench['eval_ns']['rhs']:.0f} ns")
 
-    s_best, s_equal = pick(rows, 'sinew dopri5')
-    print('\nSinew speed-up (tool time / Sinew time):')
+    for sinew_tool in ('sinew dopri5', 'sinew native'):
+        speedups(rows, scipy, sinew_tool)
+
+
+def speedups(rows, scipy, sinew_tool):
+    """Prints the ratios of every other tool's time to ``sinew_tool``'s."""
+    s_best, s_equal = pick(rows, sinew_tool)
+    print(f'\n{sinew_tool} speed-up (tool time / Sinew time):')
     for tool in ('casadi cvodes', 'diffsol tsit45', 'diffsol bdf'):
         best, equal = pick(rows, tool)
         parts = []
@@ -136,10 +145,19 @@ def main():
             parts.append(f"rtol 1e-6: {equal['time_s'] / s_equal['time_s']:.1f}x "
                          f"(err {equal['error']:.1e} vs {s_equal['error']:.1e})")
         print(f'  {tool:16} ' + '; '.join(parts))
+    mine = [r for r in rows if r['tool'] == sinew_tool]
     for r in scipy:
         if s_equal:
             print(f"  scipy RK45 rtol {r['rtol']:.0e}: {r['time_s'] / s_equal['time_s']:.0f}x "
                   'Sinew at rtol 1e-6')
+        # at equal or better accuracy: Sinew's fastest run whose max error over every state and
+        # sample is below SciPy's error in q1(3) alone
+        ok = [m for m in mine if m['error'] <= r['q1_error']]
+        if ok:
+            m = min(ok, key=lambda m: m['time_s'])
+            print(f"  scipy RK45 rtol {r['rtol']:.0e} (q1(3) off {r['q1_error']:.1e}): "
+                  f"{r['time_s'] / m['time_s']:.0f}x Sinew at rtol {m['rtol']:.0e} "
+                  f"(max error {m['error']:.1e})")
 
 
 if __name__ == '__main__':
