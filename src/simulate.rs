@@ -131,11 +131,10 @@ impl<'a> ModelSystem<'a> {
     /// fail, by the numeric solver, which reports the singular row.
     fn eval_rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> bool {
         self.rhs.input_mut(0)[0] = t;
-        self.rhs.input_mut(1).copy_from_slice(x);
-        self.rhs.run();
+        // x read and ẋ written in place (no copies)
+        self.rhs.run_io(1, x, 0, dx);
         let checks = self.model.rhs_checks;
         if checks.is_empty() || checks.pass(self.rhs.output(1)) {
-            dx.copy_from_slice(self.rhs.output(0));
             true
         } else {
             self.solve_numeric(t, x, dx)

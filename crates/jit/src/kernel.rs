@@ -362,6 +362,9 @@ const STACK_BUFFER: usize = 256;
 /// Up to this many arrays the pointer tables live on the stack.
 const STACK_TABLE: usize = 16;
 
+/// Table size of the evaluator's hot path (inputs + cache, outputs).
+const HOT_TABLE: usize = 8;
+
 /// Calls `f` with a pointer to a table holding `ptrs` (on the stack when short).
 fn with_table<T, R>(
     ptrs: impl ExactSizeIterator<Item = *const T>,
@@ -490,27 +493,66 @@ impl Evaluator {
     /// Evaluates: the prelude if a parameter array changed since the last run, then the main
     /// function. No checks: the buffers were sized at construction.
     pub fn run(&mut self) {
-        let k = &self.kernel.inner;
-        if !self.stale && self.inputs.len() < STACK_TABLE && self.outputs.len() <= STACK_TABLE {
-            // The hot path (cache valid, small tables): the pointer tables filled by plain loops.
-            let mut it = [ptr::null::<f64>(); STACK_TABLE];
-            for (slot, a) in it.iter_mut().zip(&self.inputs) {
-                *slot = a.as_ptr();
-            }
-            it[self.inputs.len()] = self.cache.as_ptr();
-            let mut ot = [ptr::null_mut::<f64>(); STACK_TABLE];
-            for (slot, a) in ot.iter_mut().zip(&mut self.outputs) {
-                *slot = a.as_mut_ptr();
-            }
-            let scratch = self.scratch.as_mut_ptr();
-            for chunk in &k.main {
-                // SAFETY: as for `run`: the tables point at this evaluator's buffers, allocated
-                // with the declared lengths and never resized, the cache is valid (not stale),
-                // and no output buffer overlaps an input.
-                unsafe { chunk(it.as_ptr(), ot.as_ptr(), scratch) }
-            }
+        if !self.stale && self.inputs.len() < HOT_TABLE && self.outputs.len() <= HOT_TABLE {
+            self.run_hot(None, None);
             return;
         }
+        self.run_cold();
+    }
+
+    /// [`Evaluator::run`] reading input array `input` from `values` instead of this evaluator's
+    /// buffer and writing output array `output` into `dst`: no copies in or out (the hot loop
+    /// of an integrator). Panics if an index is out of range or a slice has the wrong length.
+    pub fn run_io(&mut self, input: usize, values: &[f64], output: usize, dst: &mut [f64]) {
+        let ir = &self.kernel.inner.ir;
+        assert_eq!(values.len(), ir.inputs()[input].len, "input array length");
+        assert_eq!(dst.len(), ir.outputs()[output].len, "output array length");
+        let constant = ir.inputs()[input].constant;
+        if !self.stale
+            && !constant
+            && self.inputs.len() < HOT_TABLE
+            && self.outputs.len() <= HOT_TABLE
+        {
+            self.run_hot(Some((input, values)), Some((output, dst)));
+            return;
+        }
+        // a parameter array (the cache must be recomputed) or the general path: by copies
+        self.input_mut(input).copy_from_slice(values);
+        self.run();
+        dst.copy_from_slice(&self.outputs[output]);
+    }
+
+    /// The main function on valid cache, with pointer tables on the stack; `input`/`output`
+    /// replace one buffer each (lengths checked by the caller).
+    fn run_hot(&mut self, input: Option<(usize, &[f64])>, output: Option<(usize, &mut [f64])>) {
+        let mut it = [ptr::null::<f64>(); HOT_TABLE];
+        for (slot, a) in it.iter_mut().zip(&self.inputs) {
+            *slot = a.as_ptr();
+        }
+        it[self.inputs.len()] = self.cache.as_ptr();
+        if let Some((i, v)) = input {
+            it[i] = v.as_ptr();
+        }
+        let mut ot = [ptr::null_mut::<f64>(); HOT_TABLE];
+        for (slot, a) in ot.iter_mut().zip(&mut self.outputs) {
+            *slot = a.as_mut_ptr();
+        }
+        if let Some((j, d)) = output {
+            ot[j] = d.as_mut_ptr();
+        }
+        let scratch = self.scratch.as_mut_ptr();
+        for chunk in &self.kernel.inner.main {
+            // SAFETY: as for `run`: every table entry points at an array of the declared length
+            // (this evaluator's buffers, never resized, or the caller's slices, checked), the
+            // cache is valid (not stale), and no output overlaps an input (`dst` is a unique
+            // borrow, distinct from every buffer here and from `values`).
+            unsafe { chunk(it.as_ptr(), ot.as_ptr(), scratch) }
+        }
+    }
+
+    /// The general path: the prelude first if the cache is stale, tables of any size.
+    fn run_cold(&mut self) {
+        let k = &self.kernel.inner;
         let prelude: &[RawKernelFn] = if self.stale { &k.prelude } else { &[] };
         self.stale = false;
         let ins = self.inputs.iter().map(|a| a.as_ptr());

@@ -180,3 +180,37 @@ fn checked_calls_reject_wrong_arrays() {
         Err(sinew_jit::JitError::NoX2Variant)
     ));
 }
+
+/// `run_io` (input read from the caller's slice, output written into the caller's slice) gives
+/// what `run` with copies gives, bit for bit, on the hot path (cache valid) and on the cold one
+/// (first run, and a parameter array passed as the input); wrong lengths panic.
+#[test]
+fn run_io_equals_run_with_copies() {
+    let (a, spec) = small_kernel(2);
+    let k = Kernel::compile(&a, &spec).unwrap();
+    let mut ev = k.evaluator();
+    let mut reference = k.evaluator();
+    ev.set_input(1, &[2.0]).unwrap();
+    reference.set_input(1, &[2.0]).unwrap();
+    for x in [[0.5, 1.5], [-0.25, 3.0], [1e3, -7.0]] {
+        let mut dst = [0.0; 2];
+        ev.run_io(0, &x, 0, &mut dst);
+        reference.set_input(0, &x).unwrap();
+        reference.run();
+        assert_eq!(
+            dst.map(f64::to_bits),
+            [0, 1].map(|i| reference.output(0)[i].to_bits())
+        );
+    }
+    // a parameter array through run_io recomputes the cache
+    let mut dst = [0.0; 2];
+    ev.set_input(0, &[0.5, 1.5]).unwrap();
+    ev.run_io(1, &[3.0], 0, &mut dst);
+    let mut want = [0.0; 2];
+    k.eval(&[&[0.5, 1.5], &[3.0]], &mut [&mut want]).unwrap();
+    assert_eq!(dst, want);
+    let wrong = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        ev.run_io(0, &[1.0], 0, &mut [0.0; 2]);
+    }));
+    assert!(wrong.is_err());
+}
