@@ -11,10 +11,7 @@ use crate::{
     Actuator, FirstOrderActivationDeGroote2016, LinearPathway, MusculotendonActuator,
     MusculotendonDeGroote2016, Pathway,
 };
-use sinew_mech::{
-    ConstraintSolver, Inertia, KanesMethod, Load, Matrix, Point, RigidBody, Vector, World,
-    inertia_principal,
-};
+use sinew_mech::{ConstraintSolver, KanesMethod, Load, Matrix, Point, Vector, World};
 use sinew_sym::Expr;
 
 /// A pathway wrapping a circular arc of radius `r` around a pin joint (the tutorial's
@@ -150,75 +147,16 @@ pub struct ArmModel<'w> {
 /// Builds the tutorial's arm and lever, line for line.
 pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
     let a = w.arena();
-    let x = |e: Expr| w.ex(e);
-    let [q1, q2, q3, q4] = w.dynamicsymbols("q1, q2, q3, q4");
-    let [u1, u2, u3, u4] = w.dynamicsymbols("u1, u2, u3, u4");
-    let [dx, dy, dz] = w.symbols("dx, dy, dz");
-    let [la, lc, ld] = w.symbols("lA, lC, lD");
-    let [ma, mc, md] = w.symbols("mA, mC, mD");
-    let [g, k, c, r] = w.symbols("g, k, c, r");
-
-    let [n, fa, fb, fc, fd] = w.frames("N, A, B, C, D");
-    let [o, p1, p2, p3, p4] = w.points("O, P1, P2, P3, P4");
-    let [ao, co, cm, dm, do_] = w.points("Ao, Co, Cm, Dm, Do");
-
-    fa.orient_axis(n, q1, n.z())?;
-    fb.orient_axis(n, q2, n.y())?;
-    fc.orient_axis(fb, q3, fb.z())?;
-    fd.orient_axis(fc, q4, fc.y())?;
-    fa.set_ang_vel(n, u1 * n.z());
-    fb.set_ang_vel(n, u2 * n.y());
-    fc.set_ang_vel(fb, u3 * fb.z());
-    fd.set_ang_vel(fc, u4 * fc.y());
-
-    ao.set_pos(o, dx * n.x());
-    p1.set_pos(ao, la * fa.y());
-    p2.set_pos(o, dy * n.y() + dz * n.z());
-    co.set_pos(p2, x(lc) / 2i64 * fc.z());
-    cm.set_pos(p2, x(lc) / 3i64 * fc.z());
-    p3.set_pos(p2, lc * fc.z());
-    dm.set_pos(p3, x(ld) / 3i64 * fd.z());
-    do_.set_pos(p3, x(ld) / 2i64 * fd.z());
-    p4.set_pos(p3, ld * fd.z());
-    o.set_vel(n, w.zero());
-    ao.set_vel(n, w.zero());
-    p1.v2pt_theory(ao, n, fa)?;
-    p2.set_vel(n, w.zero());
-    co.v2pt_theory(p2, n, fc)?;
-    cm.v2pt_theory(p2, n, fc)?;
-    p3.v2pt_theory(p2, n, fc)?;
-    dm.v2pt_theory(p3, n, fd)?;
-    do_.v2pt_theory(p3, n, fd)?;
-    p4.v2pt_theory(p3, n, fd)?;
-
-    let holonomic = (p4.pos_from(o)? - p1.pos_from(o)?).to_matrix(n)?;
-
-    let sq = |l: Expr| x(l).powi(2);
-    let ia = inertia_principal(
-        fa,
-        (x(ma) / 12i64 * sq(la)).id(),
-        (x(ma) / 2i64 * sq(la)).id(),
-        (x(ma) / 12i64 * sq(la)).id(),
-    );
-    let ic = inertia_principal(
-        fc,
-        (x(mc) / 12i64 * sq(lc)).id(),
-        (x(mc) / 12i64 * sq(lc)).id(),
-        (x(mc) / 2i64 * sq(lc)).id(),
-    );
-    let id = inertia_principal(
-        fd,
-        (x(md) / 12i64 * sq(ld)).id(),
-        (x(md) / 12i64 * sq(ld)).id(),
-        (x(md) / 2i64 * sq(ld)).id(),
-    );
-    let lever = RigidBody::new("lever", ao, fa, ma, Inertia::new(ia, ao));
-    let u_arm = RigidBody::new("upper arm", co, fc, mc, Inertia::new(ic, co));
-    let l_arm = RigidBody::new("lower arm", do_, fd, md, Inertia::new(id, do_));
-
-    let grav_c = Load::force(&u_arm, x(mc) * g * n.z());
-    let grav_d = Load::force(&l_arm, x(md) * g * n.z());
-    let lever_resistance = Load::torque(fa, (-x(k) * q1 - x(c) * u1) * n.z());
+    let arm = sinew_mech::models::arm_lever(w)?;
+    let [q1, q2, q3, q4] = arm.q;
+    let [u1, u2, u3, u4] = arm.u;
+    let [n, _, fb, fc, fd] = arm.frames;
+    let p3 = arm.points[3];
+    let [_, _, cm, dm, _] = arm.centres;
+    let r = arm.parameters[12];
+    let holonomic = arm.holonomic;
+    let [lever, u_arm, l_arm] = arm.bodies;
+    let [lever_resistance, grav_c, grav_d] = arm.loads;
 
     // The biceps: a straight line from Cm to Dm.
     let biceps_activation = FirstOrderActivationDeGroote2016::with_defaults(a, "biceps")?;
@@ -236,12 +174,7 @@ pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
     loads.extend([lever_resistance, grav_c, grav_d]);
 
     let mut kane = KanesMethod::builder(n, [q1], [u1])
-        .kd_eqs([
-            a.sub(u1, a.dt(q1)),
-            a.sub(u2, a.dt(q2)),
-            a.sub(u3, a.dt(q3)),
-            a.sub(u4, a.dt(q4)),
-        ])
+        .kd_eqs(arm.kd_eqs)
         .q_dependent([q2, q3, q4])
         .configuration_constraints(&holonomic)
         .velocity_constraints(holonomic.dt())
@@ -252,27 +185,15 @@ pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
 
     let k_b = *biceps.equations.constants();
     let k_t = *triceps.equations.constants();
-    let parameters = vec![
-        dx,
-        dy,
-        dz,
-        la,
-        lc,
-        ld,
-        ma,
-        mc,
-        md,
-        g,
-        k,
-        c,
-        r,
+    let mut parameters = arm.parameters.to_vec();
+    parameters.extend([
         k_b.peak_isometric_force,
         k_b.optimal_fiber_length,
         k_b.tendon_slack_length,
         k_t.peak_isometric_force,
         k_t.optimal_fiber_length,
         k_t.tendon_slack_length,
-    ];
+    ]);
     Ok(ArmModel {
         kane,
         biceps,

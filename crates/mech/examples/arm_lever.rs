@@ -1,5 +1,6 @@
-//! The mechanics of SymPy's "Biomechanical Model Example" (the arm and lever), written with
-//! sinew-mech line by line as the tutorial writes it, without the two muscles: three holonomic
+//! The mechanics of SymPy's "Biomechanical Model Example" (the arm and lever) with sinew-mech,
+//! built by `sinew_mech::models::arm_lever` line by line as the tutorial writes it, without the two
+//! muscles: three holonomic
 //! constraints, the lever's spring and damper, gravity on the arm.
 //!
 //! ```text
@@ -11,96 +12,28 @@
 
 use std::time::Instant;
 
-use sinew_mech::{Inertia, KanesMethod, Load, MechError, RigidBody, World, inertia_principal};
+use sinew_mech::{KanesMethod, MechError, World, models};
 
 fn main() -> Result<(), MechError> {
     let start = Instant::now();
     let w = World::new();
-    let a = w.arena();
-    let x = |e| w.ex(e);
 
-    // q1, q2, q3, q4 = me.dynamicsymbols('q1, q2, q3, q4', real=True) ...
-    let [q1, q2, q3, q4] = w.dynamicsymbols("q1, q2, q3, q4");
-    let [u1, u2, u3, u4] = w.dynamicsymbols("u1, u2, u3, u4");
-    let [dx, dy, dz] = w.symbols("dx, dy, dz");
-    let [la, lc, ld] = w.symbols("lA, lC, lD");
-    let [ma, mc, md] = w.symbols("mA, mC, mD");
-    let [g, k, c, _r] = w.symbols("g, k, c, r");
-
-    // N, A, B, C, D = sm.symbols('N, A, B, C, D', cls=me.ReferenceFrame) ...
-    let [n, fa, fb, fc, fd] = w.frames("N, A, B, C, D");
-    let [o, p1, p2, p3, p4] = w.points("O, P1, P2, P3, P4");
-    let [ao, co, cm, dm, do_] = w.points("Ao, Co, Cm, Dm, Do");
-
-    fa.orient_axis(n, q1, n.z())?; // A.orient_axis(N, q1, N.z)
-    fb.orient_axis(n, q2, n.y())?;
-    fc.orient_axis(fb, q3, fb.z())?;
-    fd.orient_axis(fc, q4, fc.y())?;
-    fa.set_ang_vel(n, u1 * n.z()); // A.set_ang_vel(N, u1*N.z)
-    fb.set_ang_vel(n, u2 * n.y());
-    fc.set_ang_vel(fb, u3 * fb.z());
-    fd.set_ang_vel(fc, u4 * fc.y());
-
-    ao.set_pos(o, dx * n.x()); // Ao.set_pos(O, dx*N.x)
-    p1.set_pos(ao, la * fa.y());
-    p2.set_pos(o, dy * n.y() + dz * n.z());
-    co.set_pos(p2, x(lc) / 2i64 * fc.z());
-    cm.set_pos(p2, x(lc) / 3i64 * fc.z());
-    p3.set_pos(p2, lc * fc.z());
-    dm.set_pos(p3, x(ld) / 3i64 * fd.z());
-    do_.set_pos(p3, x(ld) / 2i64 * fd.z());
-    p4.set_pos(p3, ld * fd.z());
-    o.set_vel(n, w.zero()); // O.set_vel(N, 0)
-    ao.set_vel(n, w.zero());
-    println!("P1 velocity: {}", p1.v2pt_theory(ao, n, fa)?); // - lA*u1(t)*A.x
-    p2.set_vel(n, w.zero());
-    co.v2pt_theory(p2, n, fc)?;
-    cm.v2pt_theory(p2, n, fc)?;
-    p3.v2pt_theory(p2, n, fc)?;
-    dm.v2pt_theory(p3, n, fd)?;
-    do_.v2pt_theory(p3, n, fd)?;
-    println!("P4 velocity: {}", p4.v2pt_theory(p3, n, fd)?);
-
-    // holonomic = (P4.pos_from(O) - P1.pos_from(O)).to_matrix(N)
-    let holonomic = (p4.pos_from(o)? - p1.pos_from(o)?).to_matrix(n)?;
-
-    // IA = me.Inertia(me.inertia(A, mA/12*lA**2, mA/2*lA**2, mA/12*lA**2), Ao) ...
-    let sq = |l| x(l).powi(2);
-    let ia = inertia_principal(
-        fa,
-        (x(ma) / 12i64 * sq(la)).id(),
-        (x(ma) / 2i64 * sq(la)).id(),
-        (x(ma) / 12i64 * sq(la)).id(),
-    );
-    let ic = inertia_principal(
-        fc,
-        (x(mc) / 12i64 * sq(lc)).id(),
-        (x(mc) / 12i64 * sq(lc)).id(),
-        (x(mc) / 2i64 * sq(lc)).id(),
-    );
-    let id = inertia_principal(
-        fd,
-        (x(md) / 12i64 * sq(ld)).id(),
-        (x(md) / 12i64 * sq(ld)).id(),
-        (x(md) / 2i64 * sq(ld)).id(),
-    );
-    let lever = RigidBody::new("lever", ao, fa, ma, Inertia::new(ia, ao));
-    let u_arm = RigidBody::new("upper arm", co, fc, mc, Inertia::new(ic, co));
-    let l_arm = RigidBody::new("lower arm", do_, fd, md, Inertia::new(id, do_));
-
-    // gravC = me.Force(u_arm, mC*g*N.z); lever_resistance = me.Torque(A, (-k*q1 - c*u1)*N.z)
-    let grav_c = Load::force(&u_arm, x(mc) * g * n.z());
-    let grav_d = Load::force(&l_arm, x(md) * g * n.z());
-    let lever_resistance = Load::torque(fa, (-x(k) * q1 - x(c) * u1) * n.z());
-    let loads = [lever_resistance, grav_c, grav_d];
+    // Everything up to KanesMethod, line by line as the tutorial writes it (frames, points,
+    // velocities, the holonomic constraints, inertias, bodies, gravity and the lever's resistance):
+    let arm = models::arm_lever(&w)?;
+    let [q1, q2, q3, q4] = arm.q;
+    let [u1, u2, u3, u4] = arm.u;
+    let [dx, dy, dz, la, lc, ld, ma, mc, md, g, k, c, _r] = arm.parameters;
+    let n = arm.frames[0];
+    let [_, p1, _, _, p4] = arm.points;
+    println!("P1 velocity: {}", p1.vel(n)?); // - lA*u1(t)*A.x
+    println!("P4 velocity: {}", p4.vel(n)?);
+    let holonomic = arm.holonomic;
+    let [lever, u_arm, l_arm] = arm.bodies;
+    let loads = arm.loads;
 
     let mut kane = KanesMethod::builder(n, [q1], [u1])
-        .kd_eqs([
-            a.sub(u1, a.dt(q1)),
-            a.sub(u2, a.dt(q2)),
-            a.sub(u3, a.dt(q3)),
-            a.sub(u4, a.dt(q4)),
-        ])
+        .kd_eqs(arm.kd_eqs)
         .q_dependent([q2, q3, q4])
         .configuration_constraints(&holonomic)
         .velocity_constraints(holonomic.dt())

@@ -338,84 +338,16 @@ pub fn arm_lever_with(
     explicit_acc: bool,
 ) -> Result<Model<'_>> {
     let a = w.arena();
-    let x = |e: Expr| w.ex(e);
-    let [q1, q2, q3, q4] = w.dynamicsymbols("q1, q2, q3, q4");
-    let [u1, u2, u3, u4] = w.dynamicsymbols("u1, u2, u3, u4");
-    let [dx, dy, dz] = w.symbols("dx, dy, dz");
-    let [la, lc, ld] = w.symbols("lA, lC, lD");
-    let [ma, mc, md] = w.symbols("mA, mC, mD");
-    let [g, k, c, r] = w.symbols("g, k, c, r");
-
-    let [n, fa, fb, fc, fd] = w.frames("N, A, B, C, D");
-    let [o, p1, p2, p3, p4] = w.points("O, P1, P2, P3, P4");
-    let [ao, co, cm, dm, do_] = w.points("Ao, Co, Cm, Dm, Do");
-
-    fa.orient_axis(n, q1, n.z())?;
-    fb.orient_axis(n, q2, n.y())?;
-    fc.orient_axis(fb, q3, fb.z())?;
-    fd.orient_axis(fc, q4, fc.y())?;
-    fa.set_ang_vel(n, u1 * n.z());
-    fb.set_ang_vel(n, u2 * n.y());
-    fc.set_ang_vel(fb, u3 * fb.z());
-    fd.set_ang_vel(fc, u4 * fc.y());
-
-    ao.set_pos(o, dx * n.x());
-    p1.set_pos(ao, la * fa.y());
-    p2.set_pos(o, dy * n.y() + dz * n.z());
-    co.set_pos(p2, x(lc) / 2i64 * fc.z());
-    cm.set_pos(p2, x(lc) / 3i64 * fc.z());
-    p3.set_pos(p2, lc * fc.z());
-    dm.set_pos(p3, x(ld) / 3i64 * fd.z());
-    do_.set_pos(p3, x(ld) / 2i64 * fd.z());
-    p4.set_pos(p3, ld * fd.z());
-    o.set_vel(n, w.zero());
-    ao.set_vel(n, w.zero());
-    p1.v2pt_theory(ao, n, fa)?;
-    p2.set_vel(n, w.zero());
-    co.v2pt_theory(p2, n, fc)?;
-    cm.v2pt_theory(p2, n, fc)?;
-    p3.v2pt_theory(p2, n, fc)?;
-    dm.v2pt_theory(p3, n, fd)?;
-    do_.v2pt_theory(p3, n, fd)?;
-    p4.v2pt_theory(p3, n, fd)?;
-
-    let holonomic = (p4.pos_from(o)? - p1.pos_from(o)?).to_matrix(n)?;
-
-    let sq = |l: Expr| x(l).powi(2);
-    let ia = inertia_principal(
-        fa,
-        (x(ma) / 12i64 * sq(la)).id(),
-        (x(ma) / 2i64 * sq(la)).id(),
-        (x(ma) / 12i64 * sq(la)).id(),
-    );
-    let ic = inertia_principal(
-        fc,
-        (x(mc) / 12i64 * sq(lc)).id(),
-        (x(mc) / 12i64 * sq(lc)).id(),
-        (x(mc) / 2i64 * sq(lc)).id(),
-    );
-    let id = inertia_principal(
-        fd,
-        (x(md) / 12i64 * sq(ld)).id(),
-        (x(md) / 12i64 * sq(ld)).id(),
-        (x(md) / 2i64 * sq(ld)).id(),
-    );
-    let lever = RigidBody::new("lever", ao, fa, ma, Inertia::new(ia, ao));
-    let u_arm = RigidBody::new("upper arm", co, fc, mc, Inertia::new(ic, co));
-    let l_arm = RigidBody::new("lower arm", do_, fd, md, Inertia::new(id, do_));
-
-    let grav_c = Load::force(&u_arm, x(mc) * g * n.z());
-    let grav_d = Load::force(&l_arm, x(md) * g * n.z());
-    let lever_resistance = Load::torque(fa, (-x(k) * q1 - x(c) * u1) * n.z());
-    let loads = [lever_resistance, grav_c, grav_d];
+    let arm = sinew_mech::models::arm_lever(w)?;
+    let [q1, q2, q3, q4] = arm.q;
+    let [u1, u2, u3, u4] = arm.u;
+    let n = arm.frames[0];
+    let holonomic = arm.holonomic;
+    let [lever, u_arm, l_arm] = arm.bodies;
+    let loads = arm.loads;
 
     let mut builder = KanesMethod::builder(n, [q1], [u1])
-        .kd_eqs([
-            a.sub(u1, a.dt(q1)),
-            a.sub(u2, a.dt(q2)),
-            a.sub(u3, a.dt(q3)),
-            a.sub(u4, a.dt(q4)),
-        ])
+        .kd_eqs(arm.kd_eqs)
         .q_dependent([q2, q3, q4])
         .configuration_constraints(&holonomic)
         .velocity_constraints(holonomic.dt())
@@ -433,7 +365,7 @@ pub fn arm_lever_with(
     kane.kanes_equations(&[lever.into(), u_arm.into(), l_arm.into()], &loads)?;
     Ok(Model {
         kane,
-        params: vec![dx, dy, dz, la, lc, ld, ma, mc, md, g, k, c, r],
+        params: arm.parameters.to_vec(),
         specified: vec![],
         holonomic: Some(holonomic),
         energy: None,
