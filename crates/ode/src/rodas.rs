@@ -180,7 +180,10 @@ pub(crate) struct Rodas5P {
     acc: Vec<f64>,
     macc: Vec<f64>,
     k: [Vec<f64>; 8],
-    dense: [Vec<f64>; 3],
+    /// Stage increments of the last accepted step; the dense output
+    /// combines them with `H` only when asked (most steps are never
+    /// interpolated).
+    kd: [Vec<f64>; 8],
     jac: Vec<f64>,
     mass: Mass,
     lu: Lu,
@@ -212,7 +215,7 @@ impl Rodas5P {
             acc: v(),
             macc: v(),
             k: std::array::from_fn(|_| v()),
-            dense: std::array::from_fn(|_| v()),
+            kd: std::array::from_fn(|_| v()),
             jac: vec![0.0; n * n],
             mass: Mass::new(n),
             lu: Lu::new(n),
@@ -234,7 +237,7 @@ impl Rodas5P {
         h: f64,
         t_new: f64,
     ) -> Result<(), Error> {
-        let n = self.n;
+        let identity = self.mass.kind() == MassKind::Identity;
         for s in 0..8 {
             if s == 0 {
                 self.fs.copy_from_slice(&self.f0);
@@ -245,13 +248,13 @@ impl Rodas5P {
                     self.xs.copy_from_slice(&self.x);
                     for j in 0..s {
                         let a = A[s][j];
-                        for i in 0..n {
-                            self.xs[i] += a * self.k[j][i];
+                        for (xi, kj) in self.xs.iter_mut().zip(&self.k[j]) {
+                            *xi += a * kj;
                         }
                     }
                 } else {
-                    for i in 0..n {
-                        self.xs[i] += self.k[s - 1][i];
+                    for (xi, kj) in self.xs.iter_mut().zip(&self.k[s - 1]) {
+                        *xi += kj;
                     }
                 }
                 let ts = if CT[s] == 1.0 {
@@ -262,20 +265,35 @@ impl Rodas5P {
                 ctx.rhs(sys, ts, &self.xs, &mut self.fs)?;
             }
             // rhs = f_s + h d_s f_t + M sum_j (C_sj / h) k_j
-            self.acc.fill(0.0);
-            for j in 0..s {
-                let c = C[s][j] / h;
-                for i in 0..n {
-                    self.acc[i] += c * self.k[j][i];
-                }
+            let hd = h * D[s];
+            let (done, rest) = self.k.split_at_mut(s);
+            let ks = &mut rest[0];
+            for ((kv, f), ft) in ks.iter_mut().zip(&self.fs).zip(&self.dfdt) {
+                *kv = f + hd * ft;
             }
-            self.mass.apply(&self.acc, &mut self.macc);
-            let ks = &mut self.k[s];
-            for i in 0..n {
-                ks[i] = self.fs[i] + h * D[s] * self.dfdt[i] + self.macc[i];
+            if identity {
+                for (j, kj) in done.iter().enumerate() {
+                    let c = C[s][j] / h;
+                    for (kv, kjv) in ks.iter_mut().zip(kj) {
+                        *kv += c * kjv;
+                    }
+                }
+            } else if s > 0 {
+                self.acc.fill(0.0);
+                for (j, kj) in done.iter().enumerate() {
+                    let c = C[s][j] / h;
+                    for (a, kjv) in self.acc.iter_mut().zip(kj) {
+                        *a += c * kjv;
+                    }
+                }
+                self.mass.apply(&self.acc, &mut self.macc);
+                for (kv, m) in ks.iter_mut().zip(&self.macc) {
+                    *kv += m;
+                }
             }
             self.lu.solve(ks);
         }
+        let n = self.n;
         for i in 0..n {
             self.x_new[i] = self.xs[i] + self.k[7][i];
         }
@@ -285,9 +303,18 @@ impl Rodas5P {
     fn factor(&mut self, ctx: &mut Ctx<'_>, h: f64) -> Result<(), usize> {
         let n = self.n;
         let fac = 1.0 / (h * GAMMA);
-        for i in 0..n {
-            for j in 0..n {
-                self.lu.a[i * n + j] = fac * self.mass.at(i, j) - self.jac[i * n + j];
+        if self.mass.kind() == MassKind::Identity {
+            for (w, j) in self.lu.a.iter_mut().zip(&self.jac) {
+                *w = -j;
+            }
+            for i in 0..n {
+                self.lu.a[i * n + i] += fac;
+            }
+        } else {
+            for i in 0..n {
+                for j in 0..n {
+                    self.lu.a[i * n + j] = fac * self.mass.at(i, j) - self.jac[i * n + j];
+                }
             }
         }
         ctx.stats.nlu += 1;
@@ -416,15 +443,7 @@ impl Stepper for Rodas5P {
                 }
                 self.hacc = h;
                 self.erracc = err.max(1e-2);
-                for (r, dr) in self.dense.iter_mut().enumerate() {
-                    dr.fill(0.0);
-                    for (j, kj) in self.k.iter().enumerate() {
-                        let w = H[r][j];
-                        for i in 0..n {
-                            dr[i] += w * kj[i];
-                        }
-                    }
-                }
+                std::mem::swap(&mut self.kd, &mut self.k);
                 std::mem::swap(&mut self.x_old, &mut self.x);
                 std::mem::swap(&mut self.x, &mut self.x_new);
                 std::mem::swap(&mut self.f0, &mut self.fs);
@@ -472,9 +491,14 @@ impl Stepper for Rodas5P {
         }
         let s = (t - self.t_old) / self.h_used;
         let s1 = 1.0 - s;
-        let [k1, k2, k3] = &self.dense;
         for i in 0..out.len() {
-            out[i] = s1 * self.x_old[i] + s * (self.x[i] + s1 * (k1[i] + s * (k2[i] + s * k3[i])));
+            let mut d = [0.0; 3];
+            for (r, dr) in d.iter_mut().enumerate() {
+                for j in 0..8 {
+                    *dr += H[r][j] * self.kd[j][i];
+                }
+            }
+            out[i] = s1 * self.x_old[i] + s * (self.x[i] + s1 * (d[0] + s * (d[1] + s * d[2])));
         }
     }
 }
