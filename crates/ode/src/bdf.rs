@@ -8,13 +8,16 @@
 //! state-dependent `M(t, x)` is evaluated at every Newton iterate in the
 //! residual `M(t, y) (psi + d) - c f(t, y)`, so the converged step solves
 //! the BDF equations exactly; the iteration matrix freezes `M` where the
-//! Jacobian was last formed and omits `d(M v)/dx` (simplified Newton: only
-//! the rate of convergence depends on it, and a failure refreshes both).
+//! Jacobian was last formed, together with the derivative of the residual
+//! in `y` there, `M - c (J - d(M v)/dx)` with `v = psi / c` (about `x'`),
+//! from [`System::mass_jacobian`] or finite differences of `M` (simplified
+//! Newton: only the rate of convergence depends on the matrix, and a
+//! failure refreshes it).
 
 use crate::error::Error;
 use crate::jacobian::jacobian;
 use crate::linalg::Lu;
-use crate::mass::Mass;
+use crate::mass::{Mass, mass_jacobian};
 use crate::stepper::{Ctx, Stepper, hinit, step_too_small};
 use crate::system::{MassKind, System};
 
@@ -68,6 +71,8 @@ pub(crate) struct Bdf {
     mass: Mass,
     /// `M(t, y)` at the current Newton iterate (state-dependent mass only).
     m_iter: Vec<f64>,
+    /// `d(M v)/dx` (state-dependent mass only).
+    dm: Vec<f64>,
     lu: Lu,
     lu_c: f64,
     gamma: [f64; 6],
@@ -116,6 +121,7 @@ impl Bdf {
             jac: vec![0.0; n * n],
             mass: Mass::new(n),
             m_iter: Vec::new(),
+            dm: Vec::new(),
             lu: Lu::new(n),
             lu_c: f64::NAN,
             gamma,
@@ -247,6 +253,7 @@ impl Stepper for Bdf {
             self.mass.start(sys, t, x);
             if self.mass.kind() == MassKind::StateDependent {
                 self.m_iter.resize(self.n * self.n, 0.0);
+                self.dm.resize(self.n * self.n, 0.0);
             }
         } else {
             self.mass.refresh(sys, t, x);
@@ -364,8 +371,28 @@ impl Stepper for Bdf {
                     &mut self.y_new,
                     &mut self.rhs,
                 )?;
-                // A state-dependent M is frozen with the Jacobian.
+                // A state-dependent M is frozen with the Jacobian, and the
+                // Newton matrix gets the derivative of M(y) (psi + d) in y
+                // at d = 0: M - c (J - d(M v)/dy) with v = psi / c (about x').
                 self.mass.refresh(sys, t_new, &self.y_predict);
+                if self.mass.kind() == MassKind::StateDependent {
+                    for i in 0..n {
+                        self.mtmp[i] = self.psi[i] / c;
+                    }
+                    mass_jacobian(
+                        sys,
+                        t_new,
+                        &self.y_predict,
+                        &self.mtmp,
+                        &mut self.dm,
+                        &mut self.y_new,
+                        &mut self.m_iter,
+                        &mut self.rhs,
+                    )?;
+                    for (j, d) in self.jac.iter_mut().zip(&self.dm) {
+                        *j -= d;
+                    }
+                }
                 self.lu_c = f64::NAN;
                 current_jac = true;
             }

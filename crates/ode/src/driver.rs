@@ -224,13 +224,6 @@ impl Solver {
                 o.method
             ));
         }
-        if o.method == Method::Rodas5P && sys.mass_kind() == MassKind::StateDependent {
-            return Err(
-                "Rodas5P supports constant mass matrices only (a Rosenbrock method \
-                 needs d(M v)/dx in its matrix); use Radau5 or Bdf for M(t, x)"
-                    .into(),
-            );
-        }
         Ok(())
     }
 }

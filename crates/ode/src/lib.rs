@@ -24,8 +24,9 @@
 //! # Public API
 //!
 //! * [`System`] — `dim`, `rhs`, optional exact `jacobian` (row-major),
-//!   `mass_kind`/`mass`, `enter_segment` (piecewise-constant inputs switch
-//!   there). [`FnSystem`] adapts a closure, optionally with a constant mass.
+//!   `mass_kind`/`mass`, optional exact `mass_jacobian` (`d(M v)/dx` for a
+//!   state-dependent mass; finite differences otherwise), `enter_segment`
+//!   (piecewise-constant inputs switch there). [`FnSystem`] adapts a closure, optionally with a constant mass.
 //! * [`Options`] — [`Method`], `rtol`/`atol` ([`Tolerance`]: scalar or
 //!   per component), `h0`, `h_max`, `max_steps`, `t_eval` (by dense output,
 //!   never by shortening steps), `every_step`, `tstops`, `events`
@@ -76,7 +77,7 @@
 //! | [`Method::Dopri5`] | explicit RK | 5(4) (4) | identity | Hairer's DOPRI5: `hinit`, PI control β = 0.04 |
 //! | [`Method::Dop853`] | explicit RK | 8(5,3) (7) | identity | Hairer's DOP853, three extra stages for dense output only when needed |
 //! | [`Method::Radau5`] | implicit RK, collocation | 5 (3, the collocation polynomial) | constant or `M(t, x)`, may be singular | Hairer's RADAU5 |
-//! | [`Method::Rodas5P`] | Rosenbrock, stiffly accurate | 5(4) (4) | constant, may be singular | Steinebach (2023) |
+//! | [`Method::Rodas5P`] | Rosenbrock, stiffly accurate | 5(4) (4) | constant, may be singular; `M(t, x)` nonsingular | Steinebach (2023) |
 //! | [`Method::Bdf`] | multistep BDF/NDF | variable 1–5 (interpolating polynomial) | constant or `M(t, x)`, may be singular | SciPy's `BDF` |
 //!
 //! **Tolerances.** Every method accepts a step when the RMS of
@@ -104,9 +105,18 @@
 //! **Rodas5P** recomputes the Jacobian at every accepted step and `df/dt` by
 //! one forward difference; step control is Hairer's RODAS controller with
 //! Gustafsson's predictor (exponent 1/5). A state-dependent mass matrix is
-//! refused with [`Error::BadInput`]: a Rosenbrock method linearises the
-//! whole residual `M(x) x' - f(x)`, so `W` would need `d(M v)/dx`, which
-//! [`System`] does not provide (use RADAU5 or BDF for `M(t, x)`).
+//! handled by integrating the explicit form `x' = M(t, x)^-1 f(t, x)`
+//! (one LU of `M` per stage): a Rosenbrock method linearises the whole
+//! residual, so its Jacobian is that of `M^-1 f`,
+//! `M^-1 (df/dx - d(M v)/dx)` with `v = x'`, with `d(M v)/dx` from
+//! [`System::mass_jacobian`] or finite differences of `M`; order 5 is kept
+//! (measured in `tests/state_mass.rs`; without the term it falls to 3).
+//! `M(t, x)` must be nonsingular (a singular `M(t0, x0)` is
+//! [`Error::BadInput`]; use RADAU5 or BDF for singular `M(t, x)`).
+//! Per step the small LU (below 17 unknowns) runs with the dimension fixed
+//! at compile time, so factors and right-hand sides stay in registers,
+//! and the dense-output combination of the stages is formed only when
+//! interpolated.
 //!
 //! **BDF** is SciPy's `BDF` (NDF variant of Shampine & Reichelt, orders
 //! 1–5, quasi-constant step with rescaled backward differences, order
@@ -114,7 +124,7 @@
 //! Jacobian refreshed only on Newton failure). A mass matrix enters as
 //! `M - c J`; a state-dependent `M(t, x)` is evaluated at every Newton
 //! iterate in the residual and frozen with the Jacobian in the iteration
-//! matrix.
+//! matrix `M - c (J - d(M v)/dx)`, `v ≈ x'` (the residual's derivative).
 //!
 //! Jacobians not provided by the system are formed by forward differences
 //! with Hairer's increment `sqrt(eps max(1e-5, |x_j|))`. Badly scaled

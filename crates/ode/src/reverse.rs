@@ -40,6 +40,9 @@ impl<S: System + ?Sized> System for Reversed<'_, S> {
     fn mass(&mut self, s: f64, x: &[f64], m: &mut [f64]) {
         self.0.mass(-s, x, m)
     }
+    fn mass_jacobian(&mut self, s: f64, x: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        self.0.mass_jacobian(-s, x, v, out)
+    }
     fn enter_segment(&mut self, index: usize, s: f64) {
         self.0.enter_segment(index, -s)
     }

@@ -1,16 +1,30 @@
 //! Rodas5P (Steinebach 2023): an 8-stage, stiffly accurate Rosenbrock
 //! method of order 5 with an embedded order-4 solution and a stiffly
 //! accurate order-4 dense output. Coefficients as in OrdinaryDiffEq.jl's
-//! `Rodas5PTableau`. Mass matrices (also singular: index-1 DAEs) enter as
-//! `W = M/(h gamma) - J`; the Jacobian is recomputed at every accepted step
-//! (exact or finite differences) and `df/dt` by a forward difference.
+//! `Rodas5PTableau`. Constant mass matrices (also singular: index-1 DAEs)
+//! enter as `W = M/(h gamma) - J`; the Jacobian is recomputed at every
+//! accepted step (exact or finite differences) and `df/dt` by a forward
+//! difference.
+//!
+//! A state-dependent `M(t, x)` is handled by integrating the explicit form
+//! `x' = g(t, x) = M(t, x)^-1 f(t, x)` (so `M` must be nonsingular): every
+//! stage evaluates `f` and `M` and solves with `M`'s LU, and the Jacobian is
+//! the exact derivative of `g`, `M^-1 (df/dx - d(M v)/dx)` with `v = g`, from
+//! [`System::mass_jacobian`] or finite differences of `M`. With it the
+//! method keeps its order 5 (`tests/state_mass.rs`; without the
+//! `d(M v)/dx` term the observed order falls to 3). A Rosenbrock method
+//! linearises the whole residual, so simply freezing `M` in `W` as in the
+//! constant case would lose order. `g_t` is a forward difference of `g`.
+//! A singular `M(t0, x0)` is refused with [`Error::BadInput`], one met
+//! during the integration rejects the step (and if that persists ends it
+//! with [`Error::SingularMatrix`]); RADAU5 and BDF handle singular `M(t, x)`.
 
 #![allow(clippy::excessive_precision)] // coefficients kept exactly as published
 
 use crate::error::Error;
 use crate::jacobian::jacobian;
 use crate::linalg::Lu;
-use crate::mass::Mass;
+use crate::mass::{Mass, mass_jacobian};
 use crate::stepper::{Ctx, Stepper, clamp_step, error_norm, hinit, step_too_small};
 use crate::system::{MassKind, System};
 
@@ -187,6 +201,14 @@ pub(crate) struct Rodas5P {
     jac: Vec<f64>,
     mass: Mass,
     lu: Lu,
+    /// A state-dependent mass: integrate the explicit form
+    /// `x' = g(t, x) = M(t, x)^-1 f(t, x)` (see the module docs).
+    explicit_form: bool,
+    /// LU of `M(t, x)` for the explicit form (allocated at the first such solve).
+    mlu: Option<Lu>,
+    /// `d(M v)/dx` and mass scratch for the explicit form (`n*n` each, allocated with `mlu`).
+    dm: Vec<f64>,
+    mp: Vec<f64>,
     first: bool,
     reject: bool,
     need_jac: bool,
@@ -219,6 +241,10 @@ impl Rodas5P {
             jac: vec![0.0; n * n],
             mass: Mass::new(n),
             lu: Lu::new(n),
+            explicit_form: false,
+            mlu: None,
+            dm: Vec::new(),
+            mp: Vec::new(),
             first: true,
             reject: false,
             need_jac: true,
@@ -237,7 +263,7 @@ impl Rodas5P {
         h: f64,
         t_new: f64,
     ) -> Result<(), Error> {
-        let identity = self.mass.kind() == MassKind::Identity;
+        let identity = self.mass.kind() == MassKind::Identity || self.explicit_form;
         for s in 0..8 {
             if s == 0 {
                 self.fs.copy_from_slice(&self.f0);
@@ -262,7 +288,8 @@ impl Rodas5P {
                 } else {
                     self.t + CT[s] * h
                 };
-                ctx.rhs(sys, ts, &self.xs, &mut self.fs)?;
+                let mlu = self.mlu.as_mut().filter(|_| self.explicit_form);
+                eval(ctx, sys, mlu, ts, &self.xs, &mut self.fs)?;
             }
             // rhs = f_s + h d_s f_t + M sum_j (C_sj / h) k_j
             let hd = h * D[s];
@@ -303,7 +330,7 @@ impl Rodas5P {
     fn factor(&mut self, ctx: &mut Ctx<'_>, h: f64) -> Result<(), usize> {
         let n = self.n;
         let fac = 1.0 / (h * GAMMA);
-        if self.mass.kind() == MassKind::Identity {
+        if self.mass.kind() == MassKind::Identity || self.explicit_form {
             for (w, j) in self.lu.a.iter_mut().zip(&self.jac) {
                 *w = -j;
             }
@@ -322,6 +349,84 @@ impl Rodas5P {
     }
 }
 
+/// `out = g(t, x)`: `f(t, x)`, or with `mlu` (the explicit form of a
+/// state-dependent mass) `M(t, x)^-1 f(t, x)`, factoring `M(t, x)` into
+/// `mlu`. A singular `M` is [`Error::SingularMatrix`] at `t`.
+fn eval<S: System + ?Sized>(
+    ctx: &mut Ctx<'_>,
+    sys: &mut S,
+    mlu: Option<&mut Lu>,
+    t: f64,
+    x: &[f64],
+    out: &mut [f64],
+) -> Result<(), Error> {
+    ctx.rhs(sys, t, x, out)?;
+    if let Some(lu) = mlu {
+        lu.a.fill(0.0);
+        sys.mass(t, x, &mut lu.a);
+        lu.factor()
+            .map_err(|column| Error::SingularMatrix { t, column })?;
+        lu.solve(out);
+        if let Some(component) = out.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteDerivative { component, t });
+        }
+    }
+    Ok(())
+}
+
+impl Rodas5P {
+    /// The Jacobian of the explicit form at the step start,
+    /// `dg/dx = M^-1 (df/dx - d(M v)/dx)` with `v = g(t, x)` (`f0`): the
+    /// derivative of `M(x) g(x) = f(x)`. Costs one more `f` (for a
+    /// finite-difference `df/dx`), one `M` and its LU, and `n` solves.
+    fn explicit_jacobian<S: System + ?Sized>(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        sys: &mut S,
+    ) -> Result<(), Error> {
+        let n = self.n;
+        let t = self.t;
+        ctx.rhs(sys, t, &self.x, &mut self.acc)?;
+        jacobian(
+            ctx,
+            sys,
+            t,
+            &self.x,
+            &self.acc,
+            &mut self.jac,
+            &mut self.xs,
+            &mut self.fs,
+        )?;
+        mass_jacobian(
+            sys,
+            t,
+            &self.x,
+            &self.f0,
+            &mut self.dm,
+            &mut self.xs,
+            &mut self.mp,
+            &mut self.macc,
+        )?;
+        let Some(lu) = self.mlu.as_mut() else {
+            return Ok(());
+        };
+        lu.a.fill(0.0);
+        sys.mass(t, &self.x, &mut lu.a);
+        lu.factor()
+            .map_err(|column| Error::SingularMatrix { t, column })?;
+        for j in 0..n {
+            for i in 0..n {
+                self.acc[i] = self.jac[i * n + j] - self.dm[i * n + j];
+            }
+            lu.solve(&mut self.acc);
+            for i in 0..n {
+                self.jac[i * n + j] = self.acc[i];
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Stepper for Rodas5P {
     fn begin<S: System + ?Sized>(
         &mut self,
@@ -336,9 +441,16 @@ impl Stepper for Rodas5P {
         self.t_old = t;
         self.x.copy_from_slice(x);
         self.h_used = 0.0;
+        let n = self.n;
         if segment == 0 {
             self.mass.start(sys, t, x);
-        } else {
+            self.explicit_form = self.mass.kind() == MassKind::StateDependent;
+            if self.explicit_form && self.mlu.is_none() {
+                self.mlu = Some(Lu::new(n));
+                self.dm = vec![0.0; n * n];
+                self.mp = vec![0.0; n * n];
+            }
+        } else if !self.explicit_form {
             self.mass.refresh(sys, t, x);
         }
         self.first = true;
@@ -346,7 +458,19 @@ impl Stepper for Rodas5P {
         self.need_jac = true;
         self.nsing = 0;
         self.last_fail = None;
-        ctx.rhs(sys, t, x, &mut self.f0)?;
+        let mlu = self.mlu.as_mut().filter(|_| self.explicit_form);
+        match eval(ctx, sys, mlu, t, x, &mut self.f0) {
+            Err(Error::SingularMatrix { column, .. }) => {
+                return Err(Error::BadInput {
+                    what: format!(
+                        "Rodas5P with a state-dependent mass integrates x' = M(t, x)^-1 f(t, x) \
+                         and needs M nonsingular, but M(t0, x0) is singular (column {column}); \
+                         use Radau5 or Bdf for a singular M(t, x)"
+                    ),
+                });
+            }
+            r => r?,
+        }
         self.h = match ctx.h0 {
             Some(h) => h,
             None if self.mass.kind() == MassKind::Identity => hinit(
@@ -374,22 +498,27 @@ impl Stepper for Rodas5P {
         let n = self.n;
         loop {
             if self.need_jac {
-                jacobian(
-                    ctx,
-                    sys,
-                    self.t,
-                    &self.x,
-                    &self.f0,
-                    &mut self.jac,
-                    &mut self.xs,
-                    &mut self.fs,
-                )?;
+                if self.explicit_form {
+                    self.explicit_jacobian(ctx, sys)?;
+                } else {
+                    jacobian(
+                        ctx,
+                        sys,
+                        self.t,
+                        &self.x,
+                        &self.f0,
+                        &mut self.jac,
+                        &mut self.xs,
+                        &mut self.fs,
+                    )?;
+                }
                 // df/dt by a forward difference (backward at the segment end).
                 let mut dt = f64::EPSILON.sqrt() * self.t.abs().max(self.h.abs()).max(1e-10);
                 if self.t + dt > t_end {
                     dt = -dt;
                 }
-                ctx.rhs(sys, self.t + dt, &self.x, &mut self.fs)?;
+                let mlu = self.mlu.as_mut().filter(|_| self.explicit_form);
+                eval(ctx, sys, mlu, self.t + dt, &self.x, &mut self.fs)?;
                 for i in 0..n {
                     self.dfdt[i] = (self.fs[i] - self.f0[i]) / dt;
                 }
@@ -414,7 +543,9 @@ impl Stepper for Rodas5P {
             let t_new = if last { t_end } else { self.t + h };
             match self.stages(ctx, sys, h, t_new) {
                 Ok(()) => {}
-                Err(e @ Error::NonFiniteDerivative { .. }) => {
+                // A non-finite derivative, or a singular M(t, x) at a stage
+                // of the explicit form: reject, retry shorter.
+                Err(e @ (Error::NonFiniteDerivative { .. } | Error::SingularMatrix { .. })) => {
                     self.last_fail = Some(e);
                     ctx.stats.nreject += 1;
                     self.reject = true;
@@ -427,7 +558,8 @@ impl Stepper for Rodas5P {
             let mut fac = (err.powf(0.2) / SAFE).clamp(1.0 / FAC_MAX_INC, FAC_MAX_DEC);
             if err <= 1.0 {
                 // Derivative at the new point (first stage of the next step).
-                if let Err(e) = ctx.rhs(sys, t_new, &self.x_new, &mut self.fs) {
+                let mlu = self.mlu.as_mut().filter(|_| self.explicit_form);
+                if let Err(e) = eval(ctx, sys, mlu, t_new, &self.x_new, &mut self.fs) {
                     self.last_fail = Some(e);
                     ctx.stats.nreject += 1;
                     self.reject = true;
@@ -457,7 +589,9 @@ impl Stepper for Rodas5P {
                 self.reject = false;
                 self.first = false;
                 self.need_jac = true;
-                self.mass.refresh(sys, self.t, &self.x);
+                if !self.explicit_form {
+                    self.mass.refresh(sys, self.t, &self.x);
+                }
                 self.h = hnew;
                 return Ok(());
             }

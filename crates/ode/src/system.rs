@@ -31,6 +31,16 @@ pub trait System {
     /// `M(t, x)` row-major `n*n`; called only when `mass_kind() != Identity`
     /// (once per solve for [`MassKind::Constant`]).
     fn mass(&mut self, _t: f64, _x: &[f64], _m: &mut [f64]) {}
+    /// Exact `d(M(t, x) v)/dx` for a [`MassKind::StateDependent`] mass, for
+    /// the given vector `v`: row-major `n*n`,
+    /// `out[i*n+j] = sum_k dM_ik/dx_j (t, x) v_k`.
+    /// Return `false` if not provided: the solver then uses forward
+    /// differences of [`System::mass`] (`n` extra mass evaluations).
+    /// Rodas5P and BDF use it (Rodas5P's Jacobian of `M^-1 f`, BDF's
+    /// Newton matrix); it is never called for an identity or constant mass.
+    fn mass_jacobian(&mut self, _t: f64, _x: &[f64], _v: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
     /// Called when the solver starts integrating segment `index` of the
     /// partition of the time span by `Options::tstops` (index 0 first),
     /// before any `rhs` call in that segment. Piecewise-constant inputs switch
@@ -54,6 +64,9 @@ impl<S: System + ?Sized> System for &mut S {
     }
     fn mass(&mut self, t: f64, x: &[f64], m: &mut [f64]) {
         (**self).mass(t, x, m)
+    }
+    fn mass_jacobian(&mut self, t: f64, x: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        (**self).mass_jacobian(t, x, v, out)
     }
     fn enter_segment(&mut self, index: usize, t: f64) {
         (**self).enter_segment(index, t)

@@ -44,8 +44,9 @@ fn analytic_index1_dae_constant_and_state_dependent_mass() {
         .with_constant_mass(vec![1.0, 0.0, 0.0, 0.0]);
         let mut sols = vec![solve(&mut constant, 0.0, 5.0, &[1.0, 0.0], &o).unwrap()];
         if m == Method::Rodas5P {
-            // A Rosenbrock method would need d(M v)/dx in its matrix for a
-            // state-dependent M: refused, not run at reduced order.
+            // Rodas5P integrates x' = M(x)^-1 f: a singular M(t, x) is
+            // refused with a typed error (tests/state_mass.rs covers the
+            // nonsingular case).
             let f = solve(&mut StateMass, 0.0, 5.0, &[1.0, 0.0], &o).unwrap_err();
             match f.error {
                 Error::BadInput { what } => assert!(what.contains("Rodas5P"), "{what}"),
