@@ -24,6 +24,9 @@ use crate::system::{MassKind, System};
 const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
 const MIN_FACTOR: f64 = 0.2;
+/// Round-off floor of an algebraic component's error scale, in units of
+/// `eps * max |y|` (see `Bdf::floor_algebraic_scale`).
+const ALG_ROUNDOFF: f64 = 100.0;
 const MAX_FACTOR: f64 = 10.0;
 /// NDF coefficients (SciPy / MATLAB ode15s).
 const KAPPA: [f64; 6] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
@@ -73,6 +76,10 @@ pub(crate) struct Bdf {
     m_iter: Vec<f64>,
     /// `d(M v)/dx` (state-dependent mass only).
     dm: Vec<f64>,
+    /// Algebraic components of a constant mass (zero column of `M`): their
+    /// error scale is floored at the round-off of the state.
+    algebraic: Vec<bool>,
+    any_algebraic: bool,
     lu: Lu,
     lu_c: f64,
     gamma: [f64; 6],
@@ -122,6 +129,8 @@ impl Bdf {
             mass: Mass::new(n),
             m_iter: Vec::new(),
             dm: Vec::new(),
+            algebraic: vec![false; n],
+            any_algebraic: false,
             lu: Lu::new(n),
             lu_c: f64::NAN,
             gamma,
@@ -178,6 +187,24 @@ impl Bdf {
             self.lu_c = f64::NAN;
         }
         r
+    }
+
+    /// An algebraic component is fixed by its constraint, in which it may
+    /// be cancelled from much larger terms (ROBER's `y3 = 1 - y1 - y2`):
+    /// its correction then carries the round-off of the state, and asking
+    /// for less (an `atol` of 1e-18 on `y3`) only collapses the step. Its
+    /// scale is floored at `ALG_ROUNDOFF * eps * max |y|`.
+    fn floor_algebraic_scale(&mut self) {
+        if !self.any_algebraic {
+            return;
+        }
+        let ymax = self.y_predict.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let floor = ALG_ROUNDOFF * f64::EPSILON * ymax;
+        for (s, &alg) in self.scale.iter_mut().zip(&self.algebraic) {
+            if alg {
+                *s = s.max(floor);
+            }
+        }
     }
 
     /// SciPy's `solve_bdf_system`: returns `(converged, iterations)`;
@@ -251,6 +278,13 @@ impl Stepper for Bdf {
         self.d[0].copy_from_slice(x);
         if segment == 0 {
             self.mass.start(sys, t, x);
+            self.any_algebraic = false;
+            for j in 0..self.n {
+                let zero_column = self.mass.kind() == MassKind::Constant
+                    && (0..self.n).all(|i| self.mass.at(i, j) == 0.0);
+                self.algebraic[j] = zero_column;
+                self.any_algebraic |= zero_column;
+            }
             if self.mass.kind() == MassKind::StateDependent {
                 self.m_iter.resize(self.n * self.n, 0.0);
                 self.dm.resize(self.n * self.n, 0.0);
@@ -335,6 +369,7 @@ impl Stepper for Bdf {
                 self.psi[i] = ps / self.alpha[order];
                 self.scale[i] = ctx.atol[i] + ctx.rtol[i] * yp.abs();
             }
+            self.floor_algebraic_scale();
             let c = h / self.alpha[order];
             let mut converged = false;
             let mut n_iter = 0;
@@ -411,6 +446,7 @@ impl Stepper for Bdf {
                 self.scale[i] = ctx.atol[i] + ctx.rtol[i] * self.y_new[i].abs();
                 self.rhs[i] = self.error_const[order] * self.corr[i];
             }
+            self.floor_algebraic_scale();
             let error_norm = rms(&self.rhs, &self.scale);
             if error_norm > 1.0 {
                 self.last_fail = None;

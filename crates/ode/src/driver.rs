@@ -194,7 +194,14 @@ impl Solver {
         {
             return Err("rtol and atol are both zero for some component".into());
         }
-        let factor = o.tolerance_mode.factor(o.method);
+        let rtol_min = self
+            .scratch
+            .rtol
+            .iter()
+            .copied()
+            .filter(|r| *r > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let factor = o.tolerance_mode.factor_at(o.method, rtol_min);
         for (r, a) in self.scratch.rtol.iter_mut().zip(&mut self.scratch.atol) {
             *r *= factor;
             *a *= factor;

@@ -42,8 +42,10 @@ pub enum ToleranceMode {
     /// measured factor per method (see [`ToleranceMode::factor`]) so that
     /// at equal `rtol` RADAU5 and Rodas5P deliver at least the significant
     /// digits of SciPy's `Radau` on the Test Set problems HIRES, ROBER and
-    /// VDPOL (the crate's work-precision table). BDF and the explicit
-    /// methods use the tolerances as given (factor 1).
+    /// VDPOL (the crate's work-precision table), and BDF about the digits
+    /// its `rtol` promises (its internal `rtol` is not pushed below
+    /// `1e-10`, see [`ToleranceMode::factor_at`]). The explicit methods use
+    /// the tolerances as given (factor 1).
     #[default]
     Calibrated,
     /// The tolerances are the local error target of every method, as given
@@ -70,10 +72,15 @@ impl ToleranceMode {
     /// RADAU5 `0.3` (as given it falls 0.05 digit short of SciPy on VDPOL
     /// at `1e-8`; `0.5` leads by only 0.02 on HIRES at `1e-6`), Rodas5P
     /// `1e-3` (VDPOL needs it; HIRES and ROBER alone would need `1e-1`).
-    /// BDF keeps `1`:
-    /// it cannot reach SciPy Radau's digits on ROBER and VDPOL at any factor
-    /// that keeps it robust (with `1e-2` it failed with a collapsing step
-    /// on the ROBER DAE, with `1e-3` on VDPOL at rtol `1e-8`).
+    /// BDF cannot reach SciPy Radau's digits at any factor that keeps it
+    /// robust (it gains only about 0.8 digit per decade of tolerance, and
+    /// on VDPOL its step collapses at the jumps from an internal rtol of
+    /// `1e-11` on, as SciPy's BDF does): it gets `1e-2`, the smallest
+    /// power of ten at which it completes every Test Set case at rtol
+    /// `1e-8` (`1e-3` fails on VDPOL), which lifts it from about
+    /// `-log10(rtol) - 1` to about `-log10(rtol)` digits at 2-2.4x the
+    /// work. [`ToleranceMode::factor_at`] stops it at an internal rtol of
+    /// `1e-10`, so that tighter user tolerances keep their old range.
     pub fn factor(self, method: Method) -> f64 {
         match (self, method) {
             (ToleranceMode::Calibrated, Method::Radau5) => RADAU5_FACTOR,
@@ -84,12 +91,31 @@ impl ToleranceMode {
     }
 }
 
+impl ToleranceMode {
+    /// The factor actually applied to `method`'s tolerances when the
+    /// smallest positive component of the user's `rtol` is `rtol_min`:
+    /// [`ToleranceMode::factor`], except that BDF's calibrated factor never
+    /// takes its internal rtol below `1e-10` (nor raises it above the
+    /// user's): BDF's step collapses on stiff jumps from about `1e-11` on.
+    pub fn factor_at(self, method: Method, rtol_min: f64) -> f64 {
+        let f = self.factor(method);
+        if self == ToleranceMode::Calibrated && method == Method::Bdf && rtol_min.is_finite() {
+            f.max((BDF_RTOL_FLOOR / rtol_min).min(1.0))
+        } else {
+            f
+        }
+    }
+}
+
+/// Smallest internal rtol to which BDF's calibrated factor takes the user's.
+const BDF_RTOL_FLOOR: f64 = 1e-10;
+
 /// Calibrated tolerance factor of RADAU5 (see [`ToleranceMode::factor`]).
 const RADAU5_FACTOR: f64 = 0.3;
 /// Calibrated tolerance factor of Rodas5P (see [`ToleranceMode::factor`]).
 const RODAS5P_FACTOR: f64 = 1e-3;
 /// Calibrated tolerance factor of BDF (see [`ToleranceMode::factor`]).
-const BDF_FACTOR: f64 = 1.0;
+const BDF_FACTOR: f64 = 1e-2;
 
 /// A tolerance, either one value for all components or one per component.
 #[derive(Debug, Clone, PartialEq)]
@@ -339,5 +365,28 @@ impl Options {
     pub fn event(mut self, event: Event) -> Self {
         self.events.push(event);
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bdf_factor_stops_at_the_rtol_floor() {
+        let c = ToleranceMode::Calibrated;
+        // Factors are powers of ten or exact quotients: compare to 1e-12 relative.
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+        assert!(close(c.factor_at(Method::Bdf, 1e-6), 1e-2));
+        assert!(close(c.factor_at(Method::Bdf, 1e-8), 1e-2));
+        // Internal rtol 1e-10, not 1e-11.
+        assert!(close(c.factor_at(Method::Bdf, 1e-9), 1e-1));
+        // Below the floor the user's tolerance is used as given.
+        assert!(close(c.factor_at(Method::Bdf, 1e-12), 1.0));
+        assert!(close(c.factor_at(Method::Rodas5P, 1e-12), 1e-3));
+        assert!(close(
+            ToleranceMode::Local.factor_at(Method::Bdf, 1e-6),
+            1.0
+        ));
     }
 }

@@ -82,8 +82,11 @@ fn rober_as_dae_matches_the_reference() {
         let y = sol.last_state().unwrap();
         let d = scd(y, &ROBER_REF, ratio);
         println!("{m:?} ROBER DAE: scd {d:.2}, steps {}", sol.stats.naccept);
-        // Same margin as the ODE form in stiff_accuracy (1.5 digits).
-        assert!(d >= 6.0 - 1.5, "{m:?}: scd {d}");
+        // The promised 6 digits minus 0.5 of slack (measured: Radau5 9.88,
+        // Rodas5P 9.38, Bdf 6.89; BDF reaches this only since the round-off
+        // floor of its algebraic components' error scale: before, its step
+        // collapsed on y3 = 1 - y1 - y2 once atol fell below ~1e-16).
+        assert!(d >= 6.0 - 0.5, "{m:?}: scd {d}");
         // The algebraic row is solved at every step: residual at round-off
         // times the Newton tolerance.
         for y in sol.states() {

@@ -2,7 +2,7 @@
 //! equation by the method of lines, whose semi-discrete solution is known
 //! exactly (an eigenvector of the discrete Laplacian).
 
-use sinew_ode::{Method, Options, Solver, System};
+use sinew_ode::{Method, Options, Solver, System, ToleranceMode};
 
 struct Heat {
     n: usize,
@@ -56,7 +56,13 @@ fn heat(n: usize) {
     let mut solver = Solver::new(n);
     for m in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
         let rtol = 1e-6;
-        let o = Options::new(m).rtol(rtol).atol(1e-9);
+        let mut o = Options::new(m).rtol(rtol).atol(1e-9);
+        if m == Method::Bdf {
+            // The step bound below checks stiffness handling at this rtol;
+            // BDF's calibrated factor (1e-2) tightens it to 1e-8, where
+            // accuracy, not stability, sets the steps (199 measured).
+            o = o.tolerance_mode(ToleranceMode::Local);
+        }
         let sol = solver.solve(&mut Heat { n }, 0.0, t1, &u0, &o).unwrap();
         let err = sol
             .last_state()
@@ -66,8 +72,9 @@ fn heat(n: usize) {
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
         println!("{m:?}: heat n={n} err {err:.2e} {:?}", sol.stats);
-        // |u| ~ 0.37 at t1: 100 rtol covers global accumulation (BDF is
-        // ~1.5 digits short of rtol on the Test Set, see stiff_accuracy).
+        // |u| ~ 0.37 at t1: 100 rtol covers global accumulation (BDF with
+        // its tolerance as given is ~1.5 digits short of rtol on the Test
+        // Set, see stiff_accuracy).
         assert!(err < 100.0 * rtol, "{m:?}: {err}");
         // Stiffness handled: far fewer steps than an explicit method's
         // stability limit would need (t1 |lambda_max| / 3.3 ~ 200 for n = 40).

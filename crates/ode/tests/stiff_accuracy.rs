@@ -69,15 +69,13 @@ fn check(method: Method, case: &Case, margins: [f64; 3]) {
 // floating-point differences between platforms, floored at zero. Measured
 // with the default `ToleranceMode::Calibrated`:
 //   Radau5  HIRES 5.37 7.59 9.92 | VDPOL 6.68 9.10 11.51 | ROBER 6.93 9.88 11.90
-//   Rodas5P HIRES 7.70 10.11 12.05 | VDPOL 7.27 9.25 11.18 | ROBER 7.50 9.38 11.33
-//   Bdf     HIRES 3.03 5.08 7.32 | VDPOL 3.29 5.00 7.15 | ROBER 3.64 5.25 6.90
-// RADAU5 and Rodas5P now exceed the promise everywhere (margins 0; they
-// were 1.0 and 0.6 before the tolerances were calibrated). BDF is one to
-// one and a half digits short everywhere, exactly as SciPy's BDF that it
-// follows (same digits and function counts within 1%, see the crate docs):
-// its local error estimate controls the error of one step of a multistep
-// recursion whose errors accumulate, and tightening its tolerances makes
-// it fail at tight tolerances (see `ToleranceMode::factor`).
+//   Rodas5P HIRES 7.70 10.11 11.80 | VDPOL 7.27 9.25 11.18 | ROBER 7.50 9.38 11.33
+//   Bdf     HIRES 5.08 7.32 8.67 | VDPOL 5.00 7.15 8.79 | ROBER 5.25 6.90 8.46
+// All three now exceed the promise everywhere (margins 0; they were 1.0,
+// 0.6 and up to 1.6 before the tolerances were calibrated). BDF's lead is
+// the smallest (0.46 digit, ROBER at 1e-8): its factor 1e-2 is the
+// tightest it survives on VDPOL at rtol 1e-8, and it still falls short of
+// SciPy's Radau (see `ToleranceMode::factor` and the crate docs).
 
 #[test]
 fn radau5_test_set() {
@@ -95,9 +93,9 @@ fn rodas5p_test_set() {
 
 #[test]
 fn bdf_test_set() {
-    check(Method::Bdf, &HIRES, [1.5, 1.5, 1.2]);
-    check(Method::Bdf, &VDPOL, [1.3, 1.5, 1.4]);
-    check(Method::Bdf, &ROBER, [0.9, 1.3, 1.6]);
+    check(Method::Bdf, &HIRES, [0.0, 0.0, 0.0]);
+    check(Method::Bdf, &VDPOL, [0.0, 0.0, 0.0]);
+    check(Method::Bdf, &ROBER, [0.0, 0.0, 0.0]);
 }
 
 /// SciPy's Radau scores on the same problems and tolerances, written by
