@@ -86,10 +86,12 @@
 //! that target: [`ToleranceMode::Local`] uses it as given (SciPy's
 //! interpretation, also for RADAU5); [`ToleranceMode::Hairer`] additionally
 //! applies Hairer's RADAU5 transformation `rtol' = 0.1 rtol^(2/3)`; the
-//! default [`ToleranceMode::Calibrated`] scales Rodas5P's and BDF's pair by
-//! a fixed measured factor ([`ToleranceMode::factor`]) so that at equal
-//! `rtol` every stiff method scores at least the digits of SciPy's Radau
-//! on the Test Set problems below.
+//! default [`ToleranceMode::Calibrated`] scales each implicit method's pair
+//! by a fixed measured factor ([`ToleranceMode::factor`]: RADAU5 0.3,
+//! Rodas5P 1e-3, BDF 1e-2 with its internal rtol not taken below 1e-10,
+//! [`ToleranceMode::factor_at`]) so that at equal `rtol` RADAU5 and
+//! Rodas5P score at least the digits of SciPy's Radau on the Test Set
+//! problems below, and BDF at least the digits its `rtol` promises.
 //!
 //! **RADAU5** follows Hairer's Fortran closely: simplified Newton on the
 //! system transformed by `T^-1 A^-1 T = diag(γ, [[α, -β], [β, α]])` with one
@@ -121,7 +123,11 @@
 //! **BDF** is SciPy's `BDF` (NDF variant of Shampine & Reichelt, orders
 //! 1–5, quasi-constant step with rescaled backward differences, order
 //! change after `k + 1` equal steps, 4 simplified Newton iterations, the
-//! Jacobian refreshed only on Newton failure). A mass matrix enters as
+//! Jacobian refreshed only on Newton failure). The error scale of an
+//! algebraic component (a zero column of a constant `M`) is floored at
+//! `100 eps max|y|`, its round-off when the constraint cancels larger
+//! terms (ROBER's `y3 = 1 - y1 - y2`), so a smaller `atol` cannot collapse
+//! the step. A mass matrix enters as
 //! `M - c J`; a state-dependent `M(t, x)` is evaluated at every Newton
 //! iterate in the residual and frozen with the Jacobian in the iteration
 //! matrix `M - c (J - d(M v)/dx)`, `v ≈ x'` (the residual's derivative).
@@ -152,67 +158,74 @@
 //! run with `atol = ratio * rtol`, ratio 1e-4 (HIRES), 1 (VDPOL), 1e-10
 //! (ROBER), exact Jacobians, the default [`ToleranceMode::Calibrated`].
 //! Measured in one session, side by side, on the project's 2-core Xeon VM
-//! shared with other engineers' builds (`uptime` load average 5.7 at the
-//! start of the Rust run, 5.1 at its end and 4.8 at the end of the SciPy
-//! run): times by `cargo bench -p sinew-ode --bench work_precision`
-//! (criterion, median of 10 samples), immediately followed by SciPy 1.17.1
-//! figures from `python3 crates/ode/benches/scipy_reference.py` (best of 3,
-//! exact Jacobians, same tolerances). The last column is SciPy Radau's
-//! time divided by ours (the target is at least 20). Under this shared
-//! load single timings vary by 10–20% between runs.
+//! shared with other engineers' builds (`uptime` load average 4.85 at the
+//! start of the Rust run, 4.76 at its end and 5.12 at the end of the SciPy
+//! run), 2026-12-13: times by `cargo bench -p sinew-ode --bench
+//! work_precision` (criterion, median of 10 samples), immediately followed
+//! by SciPy 1.17.1 figures from `python3 crates/ode/benches/scipy_reference.py`
+//! (best of 3, exact Jacobians, same tolerances). The last column is SciPy
+//! Radau's time divided by ours (the target is at least 20). Under this
+//! shared load single timings vary by 10–20% between runs.
 //!
 //! | problem | method | rtol | scd | steps | nfev | njev | nlu | time | SciPy Radau time / time |
 //! |---|---|---|---|---|---|---|---|---|---|
-//! | HIRES | Radau5 | 1e-6 | 7.59 | 259 | 2268 | 145 | 354 | 879 µs | 92 |
-//! | HIRES | Radau5 | 1e-8 | 9.92 | 820 | 6519 | 323 | 804 | 2.42 ms | 92 |
-//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 5.08 ms | 16 |
-//! | HIRES | Rodas5P | 1e-8 | 12.05 | 5304 | 47766 | 5304 | 5308 | 20.3 ms | 11 |
-//! | HIRES | Bdf | 1e-6 | 5.08 | 320 | 912 | 26 | 107 | 452 µs | 178 |
-//! | HIRES | Bdf | 1e-8 | 7.32 | 663 | 1962 | 32 | 174 | 706 µs | 316 |
-//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 81 ms | |
-//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 223 ms | |
-//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 76 ms | |
-//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 132 ms | |
-//! | ROBER | Radau5 | 1e-6 | 9.88 | 691 | 5184 | 410 | 870 | 663 µs | 226 |
-//! | ROBER | Radau5 | 1e-8 | 11.90 | 2194 | 16461 | 651 | 1438 | 1.80 ms | 285 |
-//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 1.39 ms | 108 |
-//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4865 | 43913 | 4865 | 4883 | 6.62 ms | 78 |
-//! | ROBER | Bdf | 1e-6 | 5.25 | 888 | 2543 | 18 | 228 | 632 µs | 237 |
-//! | ROBER | Bdf | 1e-8 | 6.90 | 1737 | 5370 | 25 | 374 | 1.51 ms | 341 |
-//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 150 ms | |
-//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 515 ms | |
-//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 134 ms | |
-//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 350 ms | |
-//! | VDPOL | Radau5 | 1e-6 | 9.10 | 1164 | 9123 | 476 | 1858 | 1.50 ms | 220 |
-//! | VDPOL | Radau5 | 1e-8 | 11.51 | 3731 | 28578 | 806 | 5556 | 5.34 ms | 179 |
-//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 6.38 ms | 52 |
-//! | VDPOL | Rodas5P | 1e-8 | 11.18 | 13333 | 120083 | 13333 | 13345 | 17.5 ms | 55 |
-//! | VDPOL | Bdf | 1e-6 | 5.00 | 1201 | 3760 | 63 | 318 | 706 µs | 466 |
-//! | VDPOL | Bdf | 1e-8 | 7.15 | 2683 | 8350 | 87 | 572 | 1.53 ms | 624 |
-//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 329 ms | |
-//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 956 ms | |
-//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 221 ms | |
-//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 456 ms | |
+//! | HIRES | Radau5 | 1e-6 | 7.59 | 259 | 2268 | 145 | 354 | 733 µs | 100 |
+//! | HIRES | Radau5 | 1e-8 | 9.92 | 820 | 6519 | 323 | 804 | 1.83 ms | 114 |
+//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 1.9 ms | 39 |
+//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 7.19 ms | 29 |
+//! | HIRES | Bdf | 1e-6 | 7.32 | 663 | 1962 | 32 | 166 | 587 µs | 125 |
+//! | HIRES | Bdf | 1e-8 | 8.67 | 1356 | 4152 | 48 | 303 | 1.48 ms | 140 |
+//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 73 ms | |
+//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 208 ms | |
+//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 58 ms | |
+//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 124 ms | |
+//! | ROBER | Radau5 | 1e-6 | 9.88 | 691 | 5184 | 410 | 870 | 588 µs | 278 |
+//! | ROBER | Radau5 | 1e-8 | 11.90 | 2194 | 16461 | 651 | 1438 | 1.73 ms | 278 |
+//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 868 µs | 189 |
+//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.87 ms | 168 |
+//! | ROBER | Bdf | 1e-6 | 6.90 | 1737 | 5370 | 25 | 370 | 982 µs | 167 |
+//! | ROBER | Bdf | 1e-8 | 8.46 | 3532 | 11345 | 34 | 678 | 1.92 ms | 250 |
+//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 164 ms | |
+//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 481 ms | |
+//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 177 ms | |
+//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 306 ms | |
+//! | VDPOL | Radau5 | 1e-6 | 9.10 | 1164 | 9123 | 476 | 1858 | 919 µs | 281 |
+//! | VDPOL | Radau5 | 1e-8 | 11.51 | 3731 | 28578 | 806 | 5556 | 2.7 ms | 302 |
+//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 2.43 ms | 106 |
+//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 9.06 ms | 90 |
+//! | VDPOL | Bdf | 1e-6 | 7.15 | 2684 | 8355 | 87 | 576 | 1.53 ms | 169 |
+//! | VDPOL | Bdf | 1e-8 | 8.79 | 5835 | 18077 | 104 | 1151 | 2.86 ms | 285 |
+//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 258 ms | |
+//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 816 ms | |
+//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 276 ms | |
+//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 617 ms | |
 //!
 //! Against the target (at equal rtol at least SciPy Radau's digits
 //! in at most 1/20 of its time): **RADAU5** meets it in all six cases
-//! (0.4–2.2 digits above SciPy, 92–285x faster). **Rodas5P** meets the
-//! digits everywhere (its factor `1e-3` is set by VDPOL, where it leads by
-//! 0.2–0.7 digit; elsewhere it is 1–3 digits above SciPy) and the time on
-//! ROBER and VDPOL (52–108x), but **not on HIRES** (16x at 1e-6, 11x at
-//! 1e-8 in this run; 18x and 22x in an earlier run of the same Rodas5P code
-//! under heavier load): the VDPOL-driven factor buys HIRES 3 digits more
-//! than needed at 9 function evaluations, a Jacobian and an LU per step.
-//! **BDF does not meet the digit target** on any case (1.5–4 digits
-//! short; it follows SciPy's BDF, same digits and function counts within
-//! 1%): a multistep method without local extrapolation delivers about
-//! `-log10(rtol) - 1` digits, and tighter internal tolerances (factor
-//! `1e-2`, `1e-3`) made it fail with `StepSizeTooSmall` on the ROBER DAE
-//! and on VDPOL at 1e-11 (SciPy's BDF fails there too, at the same time
-//! t = 1.6143), so it is left uncalibrated. SciPy's times are dominated by
-//! Python overhead per evaluation. For our models (stiff, 10–200 states,
-//! exact Jacobians from the JIT) RADAU5 serves best: fewest steps per
-//! digit, with Jacobian and LU reuse.
+//! (0.4–2.2 digits above SciPy, 100–302x faster). **Rodas5P** now meets it
+//! in all six as well: digits everywhere (its factor `1e-3` is set by
+//! VDPOL, where it leads by 0.3–0.7 digit; elsewhere 1.1–3 digits above
+//! SciPy) and time (90–189x on ROBER and VDPOL, **39x and 29x on HIRES**,
+//! 16x and 11x in the previous table, measured under load 5.7, before the
+//! small LU was specialised by dimension and the stage loops and dense
+//! output reworked: the same 1503 and 5304 steps at about half the cost
+//! each, 1.9x faster by min-of-10 timings in one quiet run). **BDF does not meet the digit
+//! target** except on HIRES at 1e-6 (7.32 against 7.16); elsewhere it is
+//! 0.6–2.2 digits short, though in 125–285x less time. With its
+//! calibrated factor `1e-2` it delivers the digits its tolerance promises
+//! (it had about one digit fewer, exactly as SciPy's BDF, which it
+//! follows step for step with [`ToleranceMode::Local`]); a multistep
+//! method without local extrapolation gains only about 0.8 digit per
+//! decade of tolerance, and from an internal rtol of `1e-11` on its step
+//! collapses at VDPOL's jumps (so does SciPy's BDF, at the same
+//! t = 1.6143), while VDPOL at 1e-8 would need about `1e-13`. A sweep of
+//! internal tolerances (`ToleranceMode::Local`, rtol times 1, 1e-1, 1e-2,
+//! 1e-3, 1e-4, 1e-5 at rtol 1e-4, 1e-6, 1e-8) scored at rtol 1e-8: HIRES
+//! 7.32, 7.89, 8.67, 9.65, 10.49, 11.27; ROBER 6.90, 7.69, 8.46, 9.26,
+//! 10.00, 10.86; VDPOL 7.15, 7.83, 8.79, then `StepSizeTooSmall`. SciPy's
+//! times are dominated by Python overhead per evaluation. For our models
+//! (stiff, 10–200 states, exact Jacobians from the JIT) RADAU5 serves
+//! best: fewest steps per digit, with Jacobian and LU reuse.
 //!
 //! With [`ToleranceMode::Hairer`] RADAU5 reproduces Hairer's code (fewer
 //! digits at tight rtol: HIRES 7.52 at 1e-8); with [`ToleranceMode::Local`]
@@ -227,6 +240,9 @@
 //! Rodas5P: 5, 8, 5, 5 under fixed step halving; dense output at least
 //! 4, 7, 4, 4) and tolerance proportionality for all five methods (BDF,
 //! being variable-order, has no fixed-step order to measure);
+//! `tests/state_mass.rs` checks a state-dependent mass against a known
+//! solution (RADAU5, Rodas5P, BDF; exact and finite-difference
+//! `d(M v)/dx`; Rodas5P's order 5 with it);
 //! `tests/backward.rs` covers backward integration for every method and
 //! `tests/allocation.rs` counts heap allocations (with dhat) to show that
 //! none happens per step.
