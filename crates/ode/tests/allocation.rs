@@ -5,7 +5,7 @@
 
 mod common;
 use common::*;
-use sinew_ode::{Event, FnSystem, Method, Options, Solver, System, ToleranceMode};
+use sinew_ode::{Event, FnSystem, MassKind, Method, Options, Solver, System, ToleranceMode};
 
 // dhat's allocator counts every allocation (without unsafe code here).
 #[global_allocator]
@@ -79,5 +79,47 @@ fn no_allocation_per_step() {
         let (b_long, s_long) = count(&mut solver, &mut osc, &[1.0, 0.0], &o, -20.0);
         assert!(s_long > 2 * s_short, "{m:?}: backward spans must differ");
         assert_eq!(b_short, b_long, "{m:?} backward");
+    }
+    state_dependent_mass_case();
+}
+
+/// A decaying oscillator `x' = A x` written as `M(x) x' = M(x) A x` with a
+/// state-dependent `M` and no exact `d(M v)/dx` (the finite-difference path).
+struct OscillatorStateMass;
+impl OscillatorStateMass {
+    fn m(x: &[f64]) -> [f64; 4] {
+        [1.0 + x[0] * x[0], 0.5 * x[1], 0.3 * x[0], 2.0 + x[1].sin()]
+    }
+}
+impl System for OscillatorStateMass {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, x: &[f64], f: &mut [f64]) {
+        let m = Self::m(x);
+        let v = [x[1], -x[0] - 0.1 * x[1]];
+        f[0] = m[0] * v[0] + m[1] * v[1];
+        f[1] = m[2] * v[0] + m[3] * v[1];
+    }
+    fn mass_kind(&self) -> MassKind {
+        MassKind::StateDependent
+    }
+    fn mass(&mut self, _t: f64, x: &[f64], m: &mut [f64]) {
+        m.copy_from_slice(&Self::m(x));
+    }
+}
+
+/// Called from [`no_allocation_per_step`] (one dhat profiler at a time).
+fn state_dependent_mass_case() {
+    for m in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
+        let o = Options::new(m).rtol(1e-8).atol(1e-12);
+        let mut solver = Solver::new(2);
+        let x0 = [1.0, 0.0];
+        count(&mut solver, &mut OscillatorStateMass, &x0, &o, 1.0);
+        let (a_short, s_short) = count(&mut solver, &mut OscillatorStateMass, &x0, &o, 1.0);
+        let (a_long, s_long) = count(&mut solver, &mut OscillatorStateMass, &x0, &o, 20.0);
+        println!("{m:?} M(x): {a_short} allocations / {s_short} steps, {a_long} / {s_long}");
+        assert!(s_long > 2 * s_short, "{m:?}: spans must differ in steps");
+        assert_eq!(a_short, a_long, "{m:?}: allocation count grows with steps");
     }
 }
