@@ -8,19 +8,25 @@
 //! state-dependent `M(t, x)` is evaluated at every Newton iterate in the
 //! residual `M(t, y) (psi + d) - c f(t, y)`, so the converged step solves
 //! the BDF equations exactly; the iteration matrix freezes `M` where the
-//! Jacobian was last formed and omits `d(M v)/dx` (simplified Newton: only
-//! the rate of convergence depends on it, and a failure refreshes both).
+//! Jacobian was last formed, together with the derivative of the residual
+//! in `y` there, `M - c (J - d(M v)/dx)` with `v = psi / c` (about `x'`),
+//! from [`System::mass_jacobian`] or finite differences of `M` (simplified
+//! Newton: only the rate of convergence depends on the matrix, and a
+//! failure refreshes it).
 
 use crate::error::Error;
 use crate::jacobian::jacobian;
 use crate::linalg::Lu;
-use crate::mass::Mass;
+use crate::mass::{Mass, mass_jacobian};
 use crate::stepper::{Ctx, Stepper, hinit, step_too_small};
 use crate::system::{MassKind, System};
 
 const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
 const MIN_FACTOR: f64 = 0.2;
+/// Round-off floor of an algebraic component's error scale, in units of
+/// `eps * max |y|` (see `Bdf::floor_algebraic_scale`).
+const ALG_ROUNDOFF: f64 = 100.0;
 const MAX_FACTOR: f64 = 10.0;
 /// NDF coefficients (SciPy / MATLAB ode15s).
 const KAPPA: [f64; 6] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
@@ -68,6 +74,12 @@ pub(crate) struct Bdf {
     mass: Mass,
     /// `M(t, y)` at the current Newton iterate (state-dependent mass only).
     m_iter: Vec<f64>,
+    /// `d(M v)/dx` (state-dependent mass only).
+    dm: Vec<f64>,
+    /// Algebraic components of a constant mass (zero column of `M`): their
+    /// error scale is floored at the round-off of the state.
+    algebraic: Vec<bool>,
+    any_algebraic: bool,
     lu: Lu,
     lu_c: f64,
     gamma: [f64; 6],
@@ -116,6 +128,9 @@ impl Bdf {
             jac: vec![0.0; n * n],
             mass: Mass::new(n),
             m_iter: Vec::new(),
+            dm: Vec::new(),
+            algebraic: vec![false; n],
+            any_algebraic: false,
             lu: Lu::new(n),
             lu_c: f64::NAN,
             gamma,
@@ -172,6 +187,24 @@ impl Bdf {
             self.lu_c = f64::NAN;
         }
         r
+    }
+
+    /// An algebraic component is fixed by its constraint, in which it may
+    /// be cancelled from much larger terms (ROBER's `y3 = 1 - y1 - y2`):
+    /// its correction then carries the round-off of the state, and asking
+    /// for less (an `atol` of 1e-18 on `y3`) only collapses the step. Its
+    /// scale is floored at `ALG_ROUNDOFF * eps * max |y|`.
+    fn floor_algebraic_scale(&mut self) {
+        if !self.any_algebraic {
+            return;
+        }
+        let ymax = self.y_predict.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let floor = ALG_ROUNDOFF * f64::EPSILON * ymax;
+        for (s, &alg) in self.scale.iter_mut().zip(&self.algebraic) {
+            if alg {
+                *s = s.max(floor);
+            }
+        }
     }
 
     /// SciPy's `solve_bdf_system`: returns `(converged, iterations)`;
@@ -245,8 +278,16 @@ impl Stepper for Bdf {
         self.d[0].copy_from_slice(x);
         if segment == 0 {
             self.mass.start(sys, t, x);
+            self.any_algebraic = false;
+            for j in 0..self.n {
+                let zero_column = self.mass.kind() == MassKind::Constant
+                    && (0..self.n).all(|i| self.mass.at(i, j) == 0.0);
+                self.algebraic[j] = zero_column;
+                self.any_algebraic |= zero_column;
+            }
             if self.mass.kind() == MassKind::StateDependent {
                 self.m_iter.resize(self.n * self.n, 0.0);
+                self.dm.resize(self.n * self.n, 0.0);
             }
         } else {
             self.mass.refresh(sys, t, x);
@@ -328,6 +369,7 @@ impl Stepper for Bdf {
                 self.psi[i] = ps / self.alpha[order];
                 self.scale[i] = ctx.atol[i] + ctx.rtol[i] * yp.abs();
             }
+            self.floor_algebraic_scale();
             let c = h / self.alpha[order];
             let mut converged = false;
             let mut n_iter = 0;
@@ -364,8 +406,28 @@ impl Stepper for Bdf {
                     &mut self.y_new,
                     &mut self.rhs,
                 )?;
-                // A state-dependent M is frozen with the Jacobian.
+                // A state-dependent M is frozen with the Jacobian, and the
+                // Newton matrix gets the derivative of M(y) (psi + d) in y
+                // at d = 0: M - c (J - d(M v)/dy) with v = psi / c (about x').
                 self.mass.refresh(sys, t_new, &self.y_predict);
+                if self.mass.kind() == MassKind::StateDependent {
+                    for i in 0..n {
+                        self.mtmp[i] = self.psi[i] / c;
+                    }
+                    mass_jacobian(
+                        sys,
+                        t_new,
+                        &self.y_predict,
+                        &self.mtmp,
+                        &mut self.dm,
+                        &mut self.y_new,
+                        &mut self.m_iter,
+                        &mut self.rhs,
+                    )?;
+                    for (j, d) in self.jac.iter_mut().zip(&self.dm) {
+                        *j -= d;
+                    }
+                }
                 self.lu_c = f64::NAN;
                 current_jac = true;
             }
@@ -384,6 +446,7 @@ impl Stepper for Bdf {
                 self.scale[i] = ctx.atol[i] + ctx.rtol[i] * self.y_new[i].abs();
                 self.rhs[i] = self.error_const[order] * self.corr[i];
             }
+            self.floor_algebraic_scale();
             let error_norm = rms(&self.rhs, &self.scale);
             if error_norm > 1.0 {
                 self.last_fail = None;
