@@ -302,7 +302,7 @@ impl<'b> Emitter<'_, 'b, '_> {
         for (&r, &v) in called.iter().zip(inline) {
             let r = match self.lanes {
                 Lanes::One => r,
-                Lanes::Two => self.choose(big, r, v),
+                Lanes::Two => self.vm().blend(big, r, v),
             };
             slow_args.push(BlockArg::Value(r));
         }
@@ -318,17 +318,12 @@ impl<'b> Emitter<'_, 'b, '_> {
         self.vm().c(c)
     }
 
-    /// `if cond { a } else { b }` where `cond` is an `fcmp` result (a mask per lane for vectors).
+    /// `if cond { a } else { b }` where `cond` is an `fcmp` result (a mask per lane for vectors;
+    /// two lanes branch on it, see [`Vm::sel_many`]).
     fn choose(&mut self, cond: CValue, a: CValue, b: CValue) -> CValue {
         match self.lanes {
             Lanes::One => self.b.ins().select(cond, a, b),
-            Lanes::Two => {
-                let mask = self
-                    .b
-                    .ins()
-                    .bitcast(types::F64X2, MemFlagsData::new(), cond);
-                self.b.ins().bitselect(mask, a, b)
-            }
+            Lanes::Two => self.vm().sel(cond, a, b),
         }
     }
 

@@ -2,10 +2,13 @@
 //! lane (`f64`) or two (`f64x2`), so the two-lane kernels need no call (and no spill of every live
 //! xmm register around it: all of them are caller-saved in System V).
 //!
-//! Every function is branch-free straight-line code: range reduction with integer tricks on the
-//! bit pattern, a polynomial or rational kernel, then `select`s for special values. The same
-//! instruction sequence is emitted for one and two lanes, so a two-lane kernel computes, lane by
-//! lane, exactly what the one-lane inline variant computes (bit for bit). Polynomials use `fma`
+//! Every function is straight-line arithmetic: range reduction with integer tricks on the bit
+//! pattern, a polynomial or rational kernel, then selects for special values ([`Vm::sel_rare`])
+//! and the few data-dependent choices ([`Vm::sel`]); on two lanes a select branches on the lane
+//! mask (blending only when the lanes disagree), on one lane it is Cranelift's `select`. The same
+//! arithmetic is emitted for one and two lanes and a select's result does not depend on how it is
+//! computed, so a two-lane kernel computes, lane by lane, exactly what the one-lane inline variant
+//! computes (bit for bit). Polynomials use `fma`
 //! only if the ISA has it ([`Vm::fma`]); the error-compensated steps never do.
 //!
 //! The algorithms and coefficients are those of Sun's fdlibm (as carried by musl and FreeBSD's
@@ -23,7 +26,9 @@
 
 use cranelift_codegen::entity::EntityRef;
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
-use cranelift_codegen::ir::{Constant, ConstantData, InstBuilder, MemFlagsData, Type, types};
+use cranelift_codegen::ir::{
+    BlockArg, Constant, ConstantData, InstBuilder, MemFlagsData, Type, types,
+};
 use cranelift_frontend::FunctionBuilder;
 
 use crate::codegen::Lanes;
@@ -178,18 +183,74 @@ impl Vm<'_, '_> {
     }
 
     /// `if cond { a } else { b }` for a comparison result (an `i8` for one lane, a lane mask for
-    /// two).
+    /// two). One lane: Cranelift's `select` (a branch on x86-64). Two lanes: branches on the
+    /// lane mask too (see [`Vm::sel_many`]).
     pub(crate) fn sel(&mut self, cond: V, a: V, b: V) -> V {
-        match self.lanes {
-            Lanes::One => self.b.ins().select(cond, a, b),
-            Lanes::Two => {
-                let mask = self
-                    .b
-                    .ins()
-                    .bitcast(types::F64X2, MemFlagsData::new(), cond);
-                self.b.ins().bitselect(mask, a, b)
-            }
+        self.sel_many(cond, &[(a, b)], false)[0]
+    }
+
+    /// [`Vm::sel`] for a condition that is rarely true in any lane (a special argument: NaN,
+    /// infinity, zero, overflow): two lanes branch once on "any lane true" to a cold block.
+    pub(crate) fn sel_rare(&mut self, cond: V, a: V, b: V) -> V {
+        self.sel_many(cond, &[(a, b)], true)[0]
+    }
+
+    /// The plain lane-wise select of two lanes: `bitselect` (a `blendv`) on the mask.
+    pub(crate) fn blend(&mut self, cond: V, a: V, b: V) -> V {
+        let mask = self
+            .b
+            .ins()
+            .bitcast(types::F64X2, MemFlagsData::new(), cond);
+        self.b.ins().bitselect(mask, a, b)
+    }
+
+    /// `if cond { a_i } else { b_i }` for each pair, one condition.
+    ///
+    /// Two lanes branch on the mask instead of blending: the usual case has both lanes agree, and
+    /// a (predicted) branch takes the chosen operand with no data dependence on the comparison,
+    /// where a blend waits for the comparison and adds its own latency to the dependence chain
+    /// (measured on the tutorial rhs kernel: 453 → 383 ns per call for the inline math's
+    /// selects alone). Lanes that disagree blend in a cold block. With `rare` the condition is
+    /// expected false in both lanes: one test of "any lane true"; otherwise the lane-mask bits are
+    /// tested for all false, then all true. Results equal the blend's in every case.
+    pub(crate) fn sel_many(&mut self, cond: V, pairs: &[(V, V)], rare: bool) -> Vec<V> {
+        if self.lanes == Lanes::One {
+            return pairs
+                .iter()
+                .map(|&(a, b)| self.b.ins().select(cond, a, b))
+                .collect();
         }
+        let mixed = self.b.create_block();
+        let merge = self.b.create_block();
+        let params: Vec<V> = pairs
+            .iter()
+            .map(|_| self.b.append_block_param(merge, types::F64X2))
+            .collect();
+        let falses: Vec<BlockArg> = pairs.iter().map(|&(_, b)| BlockArg::Value(b)).collect();
+        if rare {
+            let any = self.b.ins().vany_true(cond);
+            self.b.ins().brif(any, mixed, &[], merge, &falses);
+        } else {
+            let bits = self.b.ins().vhigh_bits(types::I8, cond);
+            let some = self.b.create_block();
+            self.b.ins().brif(bits, some, &[], merge, &falses);
+            self.b.switch_to_block(some);
+            self.b.seal_block(some);
+            let all = self.b.ins().icmp_imm_u(IntCC::Equal, bits, 0b11);
+            let trues: Vec<BlockArg> = pairs.iter().map(|&(a, _)| BlockArg::Value(a)).collect();
+            self.b.ins().brif(all, merge, &trues, mixed, &[]);
+        }
+        self.b.set_cold_block(mixed);
+        self.b.switch_to_block(mixed);
+        self.b.seal_block(mixed);
+        let blended: Vec<BlockArg> = pairs
+            .iter()
+            .map(|&(a, b)| BlockArg::Value(self.blend(cond, a, b)))
+            .collect();
+        self.b.ins().jump(merge, &blended);
+        self.b.switch_to_block(merge);
+        self.b.seal_block(merge);
+        params
     }
 
     /// A scalar `i8` condition true if `cond` holds in any lane (for a branch).
@@ -243,10 +304,10 @@ impl Vm<'_, '_> {
         let y = self.mul(y, s2);
         let over = self.cmpc(FloatCC::GreaterThan, x, OVERFLOW);
         let inf = self.c(f64::INFINITY);
-        let y = self.sel(over, inf, y);
+        let y = self.sel_rare(over, inf, y);
         let under = self.cmpc(FloatCC::LessThan, x, UNDERFLOW);
         let zero = self.c(0.0);
-        self.sel(under, zero, y)
+        self.sel_rare(under, zero, y)
     }
 
     /// fdlibm's `e^r` for `r = hi - lo`, `|r| ≤ ln2/2`: `1 - ((lo - r·c/(2-c)) - hi)`.
@@ -291,7 +352,7 @@ impl Vm<'_, '_> {
         ];
         let sub = self.cmpc(FloatCC::LessThan, x, f64::MIN_POSITIVE);
         let scaled = self.mulc(x, 18_014_398_509_481_984.0); // 2^54
-        let xs = self.sel(sub, scaled, x);
+        let xs = self.sel_rare(sub, scaled, x);
         // Shift the mantissa range so the exponent field counts from √2/2 (musl's trick).
         let u = self.bits(xs);
         let u = self.iadd(u, (0x3ff0_0000u64 - 0x3fe6_a09e) << 32);
@@ -302,7 +363,7 @@ impl Vm<'_, '_> {
         let dk = self.addc(ef, -(4_503_599_627_370_496.0 + 1023.0));
         let adj = self.c(54.0);
         let zero = self.c(0.0);
-        let adj = self.sel(sub, adj, zero);
+        let adj = self.sel_rare(sub, adj, zero);
         let dk = self.sub(dk, adj);
         let m = self.band(u, 0x000f_ffff_ffff_ffff);
         let m = self.iadd(m, 0x3fe6_a09e_u64 << 32);
@@ -331,14 +392,14 @@ impl Vm<'_, '_> {
         let y = self.add(y, kh);
         let neg = self.cmpc(FloatCC::LessThan, x, 0.0);
         let nan = self.c(f64::NAN);
-        let y = self.sel(neg, nan, y);
+        let y = self.sel_rare(neg, nan, y);
         let zero_in = self.cmpc(FloatCC::Equal, x, 0.0);
         let ninf = self.c(f64::NEG_INFINITY);
-        let y = self.sel(zero_in, ninf, y);
+        let y = self.sel_rare(zero_in, ninf, y);
         let inf_in = self.cmpc(FloatCC::Equal, x, f64::INFINITY);
-        let y = self.sel(inf_in, x, y);
+        let y = self.sel_rare(inf_in, x, y);
         let nan_in = self.b.ins().fcmp(FloatCC::Unordered, x, x);
-        self.sel(nan_in, x, y)
+        self.sel_rare(nan_in, x, y)
     }
 
     /// `(sin x, cos x, big)` (fdlibm `e_rem_pio2.c` medium case, `k_sin.c`, `k_cos.c`).
@@ -429,8 +490,8 @@ impl Vm<'_, '_> {
         let odd = self.band(n, 1);
         let one_i = self.ci(1);
         let swap = self.b.ins().icmp(IntCC::Equal, odd, one_i);
-        let s = self.sel(swap, cos, sin);
-        let c = self.sel(swap, sin, cos);
+        let sc = self.sel_many(swap, &[(cos, sin), (sin, cos)], false);
+        let (s, c) = (sc[0], sc[1]);
         let sn = self.band(n, 2);
         let sn = self.shl(sn, 62);
         let n1 = self.iadd(n, 1);
@@ -444,7 +505,7 @@ impl Vm<'_, '_> {
         let c = self.float(cbits);
         // sin(±0) = ±0 exactly (the sign of zero survives no arithmetic above reliably).
         let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
-        let s = self.sel(is_zero, x, s);
+        let s = self.sel_rare(is_zero, x, s);
         let ax = self.b.ins().fabs(x);
         let big = self.cmpc(FloatCC::GreaterThan, ax, TRIG_INLINE_MAX);
         (s, c, big)
@@ -492,8 +553,8 @@ impl Vm<'_, '_> {
         // thus rounds x·z·P before dividing by Q, where Cephes divides P/Q first; measured within
         // the same bound.)
         let two = self.c(2.0);
-        let num = self.sel(large, two, xzp);
-        let den = self.sel(large, e1, qq);
+        let nd = self.sel_many(large, &[(two, xzp), (e1, qq)], false);
+        let (num, den) = (nd[0], nd[1]);
         let frac = self.div(num, den);
         let one = self.c(1.0);
         let big = self.sub(one, frac);
@@ -506,6 +567,6 @@ impl Vm<'_, '_> {
         let small = self.add(x, frac);
         let y = self.sel(large, big, small);
         let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
-        self.sel(is_zero, x, y)
+        self.sel_rare(is_zero, x, y)
     }
 }

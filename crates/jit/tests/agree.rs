@@ -520,3 +520,95 @@ fn check_roots(a: &Arena, at: &Atoms, roots: &[Expr], points: &[[f64; N_ATOMS]])
     }
     checked
 }
+
+/// The two-lane variant at special values with the lanes at *different* points, every pair: both
+/// lanes' selects agree (all true or all false) or disagree (the blend in the cold block), so each
+/// path of the branching selects, `min`/`max` and the inline functions' special-value tests is
+/// taken; every lane must equal the scalar inline kernel at its own point (NaN payloads aside).
+#[test]
+fn x2_lanes_at_special_values_match_scalar_inline_in_every_lane_combination() {
+    let a = Arena::new();
+    let at = Atoms::new(&a);
+    let (x, y) = (at.all[1], at.all[2]);
+    let mut roots: Vec<Expr> = Func::ALL.iter().map(|&f| a.func(f, x)).collect();
+    roots.extend([
+        a.sin(y),
+        a.cos(y),
+        a.min(x, y),
+        a.max(x, y),
+        a.min(a.max(x, y), a.mul(x, y)),
+        a.select(Cmp::Lt, x, y, a.int(1), a.int(2)),
+        a.select(Cmp::Ge, x, y, a.exp(y), a.log(x)),
+        a.select(Cmp::Le, a.tanh(x), y, a.sin(x), a.cos(y)),
+        a.sign(x),
+    ]);
+    let spec = at.spec(&roots);
+    let ir = Ir::lower(&a, &spec).unwrap();
+    let k = Kernel::from_ir(
+        ir,
+        &CompileOptions {
+            x2: true,
+            inline_math: true,
+            ..CompileOptions::default()
+        },
+    )
+    .unwrap();
+    let specials = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        2.5,
+        -710.0,
+        800.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        1e7,
+        1e308,
+        -1e-310,
+        f64::MIN_POSITIVE / 4.0,
+    ];
+    let mut points = Vec::new();
+    for &s in &specials {
+        for &t in &specials {
+            points.push([0.0, s, t, 0.0, 1.0, 1.0]);
+        }
+    }
+    let mut ev = k.evaluator();
+    let mut ev2 = k.evaluator_x2().unwrap();
+    let scalar = |ev: &mut sinew_jit::Evaluator, v: &[f64; N_ATOMS]| {
+        for (i, arr) in Atoms::arrays(v).iter().enumerate() {
+            ev.input_mut(i).copy_from_slice(arr);
+        }
+        ev.run();
+        ev.output(0).to_vec()
+    };
+    let want: Vec<Vec<f64>> = points.iter().map(|v| scalar(&mut ev, v)).collect();
+    // Lane 0 at point i, lane 1 at point (i·7 + j) for a few j: agreeing and disagreeing masks.
+    for (i, p) in points.iter().enumerate() {
+        for j in [0, 1, 2, 13, 101] {
+            let o = (i * 7 + j) % points.len();
+            let q = &points[o];
+            for (n, (u, w)) in Atoms::arrays(p).iter().zip(Atoms::arrays(q)).enumerate() {
+                ev2.set_lane(0, n, u).unwrap();
+                ev2.set_lane(1, n, &w).unwrap();
+            }
+            ev2.run();
+            for r in 0..roots.len() {
+                for (lane, pi) in [(0, i), (1, o)] {
+                    let got = ev2.output(0)[r][lane];
+                    assert!(
+                        same(got, want[pi][r]),
+                        "{} lane {lane} at {:?} (other lane at {:?}): x2 {got:e} vs scalar inline {:e}",
+                        a.display(roots[r]),
+                        points[pi],
+                        if lane == 0 { q } else { p },
+                        want[pi][r]
+                    );
+                }
+            }
+        }
+    }
+}
