@@ -327,6 +327,43 @@ impl<'b> Emitter<'_, 'b, '_> {
         }
     }
 
+    /// x86's `maxpd a, b` (`b < a ? a : b`, so `b` if either is NaN or they are equal), in the
+    /// one CLIF form the x86-64 backend lowers to that single instruction.
+    fn x86_max(&mut self, a: CValue, b: CValue) -> CValue {
+        let lt = self.b.ins().fcmp(FloatCC::LessThan, b, a);
+        let m = self.b.ins().bitcast(types::F64X2, MemFlagsData::new(), lt);
+        self.b.ins().bitselect(m, a, b)
+    }
+
+    /// x86's `minpd a, b` (`a < b ? a : b`), likewise.
+    fn x86_min(&mut self, a: CValue, b: CValue) -> CValue {
+        let lt = self.b.ins().fcmp(FloatCC::LessThan, a, b);
+        let m = self.b.ins().bitcast(types::F64X2, MemFlagsData::new(), lt);
+        self.b.ins().bitselect(m, a, b)
+    }
+
+    /// IEEE 754-2019 `minimum`/`maximum` of two lanes in 3 and 5 instructions (Cranelift's own
+    /// `fmin`/`fmax` on `f64x2` take 7 and canonicalize NaN payloads, which the kernels need not:
+    /// the NaN's payload is unspecified, as it is for the scalar code). With `m1 = minpd(a, b)`,
+    /// `m2 = minpd(b, a)`: equal where the inputs are ordered and distinct; for `±0` they are the
+    /// two zeros, whose OR is `-0`; with a NaN one of them is it, and the OR keeps an all-ones
+    /// exponent and a nonzero mantissa: a NaN. For the maximum the AND of the two `maxpd` gives
+    /// `+0` from `±0`, and the unordered mask ORed in makes NaN lanes all ones (a NaN).
+    fn min_max(&mut self, max: bool, a: CValue, b: CValue) -> CValue {
+        if max {
+            let m1 = self.x86_max(a, b);
+            let m2 = self.x86_max(b, a);
+            let both = self.b.ins().band(m1, m2);
+            let uno = self.b.ins().fcmp(FloatCC::Unordered, a, b);
+            let uno = self.b.ins().bitcast(types::F64X2, MemFlagsData::new(), uno);
+            self.b.ins().bor(both, uno)
+        } else {
+            let m1 = self.x86_min(a, b);
+            let m2 = self.x86_min(b, a);
+            self.b.ins().bor(m1, m2)
+        }
+    }
+
     fn body(&mut self, f: &Function, plan: &Plan, c: usize) -> Result<()> {
         let entry = self.b.create_block();
         self.b.append_block_params_for_function_params(entry);
@@ -410,6 +447,11 @@ impl<'b> Emitter<'_, 'b, '_> {
                             self.choose(gt, one, neg)
                         }
                     }
+                }
+                Inst::Binary(op @ (BinaryOp::Min | BinaryOp::Max), ..)
+                    if self.lanes == Lanes::Two =>
+                {
+                    self.min_max(op == BinaryOp::Max, args[0], args[1])
                 }
                 Inst::Binary(op, ..) => {
                     let (a, c) = (args[0], args[1]);
