@@ -14,8 +14,10 @@
 //! IRs. After the criterion figures, the scalar JIT, the f64x2 JIT and the two gcc builds are
 //! timed again in alternation (2000 rounds of 200 calls each, minimum and median per call, and
 //! each minimum relative to SymPy's C), because on a shared machine the load changes between
-//! criterion's one-after-the-other measurements and skews their ratios. Run with
-//! `cargo bench --bench tutorial_kernel --features c-baseline`.
+//! criterion's one-after-the-other measurements and skews their ratios. Last, the explicit
+//! right-hand-side kernel scalar vs its two-lane variant, interleaved the same way (the x2
+//! throughput ratio). Run with `cargo bench --bench tutorial_kernel --features c-baseline`
+//! (`-- rhs`, a filter matching no criterion bench, runs only the interleaved timings).
 #![allow(
     missing_docs,
     reason = "criterion_group! generates an undocumented public function"
@@ -71,8 +73,8 @@ type Timed<'a> = (&'static str, Box<dyn FnMut() + 'a>);
 /// of `batch` calls of every function in turn, so that load changes on a shared machine hit all
 /// of them alike (criterion measures one function after the other). Prints, per function, the
 /// minimum over the rounds (the undisturbed figure) and the median, and each minimum relative to
-/// the last function's.
-fn interleaved(fns: &mut [Timed<'_>], rounds: usize, batch: usize) {
+/// the last function's. Returns the minima, in order.
+fn interleaved(fns: &mut [Timed<'_>], rounds: usize, batch: usize) -> Vec<f64> {
     let mut samples = vec![Vec::with_capacity(rounds); fns.len()];
     for _ in 0..rounds {
         for ((_, f), s) in fns.iter_mut().zip(&mut samples) {
@@ -95,6 +97,7 @@ fn interleaved(fns: &mut [Timed<'_>], rounds: usize, batch: usize) {
             s[0] / last
         );
     }
+    samples.iter().map(|s| s[0]).collect()
 }
 
 fn compile(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
@@ -242,6 +245,51 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
     interleaved(&mut fns, 2000, 200);
 }
 
+/// The right-hand-side kernel `CompiledModel::rhs` (the hot path of the explicit integrators)
+/// against its two-lane variant `CompiledModel::rhs_x2` (two points per call), interleaved; issue
+/// #3's "f64x2 kernel ≥ 1.6× the scalar throughput" is `2 · scalar / x2`.
+fn rhs(model: &OdeModel, compiled: &CompiledModel) {
+    let (t, x, r) = first_point();
+    let p = model.parameter_values.clone();
+    let mut ev = compiled.rhs.evaluator();
+    for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
+        ev.set_input(i, a).expect("lengths of the model");
+    }
+    let x2 = compiled.rhs_x2().expect("compiles");
+    let mut ev2 = x2.evaluator_x2().expect("has the x2 variant");
+    for lane in 0..2 {
+        for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
+            ev2.set_lane(lane, i, a).expect("lengths of the model");
+        }
+    }
+    ev.run();
+    ev2.run();
+    eprintln!(
+        "tutorial rhs main: {}",
+        compiled.rhs.ir().main().op_counts()
+    );
+    let mut fns: Vec<Timed<'_>> = vec![
+        (
+            "rhs scalar evaluator",
+            Box::new(|| {
+                ev.input_mut(1)[0] = black_box(x[0]);
+                ev.run();
+                black_box(ev.output(0)[0]);
+            }),
+        ),
+        (
+            "rhs f64x2 evaluator (two points per call)",
+            Box::new(|| {
+                ev2.input_mut(1)[0][1] = black_box(x[0]);
+                ev2.run();
+                black_box(ev2.output(0)[0][1]);
+            }),
+        ),
+    ];
+    let min = interleaved(&mut fns, 2000, 200);
+    eprintln!("rhs x2 throughput vs scalar: {:.2}x", 2.0 * min[0] / min[1]);
+}
+
 /// The C baselines' fixed-length input arrays, with the cache of Sinew's prelude filled.
 #[cfg(feature = "c-baseline")]
 #[derive(Clone)]
@@ -298,6 +346,7 @@ fn tutorial_kernel(c: &mut Criterion) {
     let compiled = CompiledModel::build(&model, BuildOptions { jacobian: true }).expect("builds");
     compile(c, &model, &compiled);
     eval(c, &model, &compiled);
+    rhs(&model, &compiled);
 }
 
 criterion_group!(benches, tutorial_kernel);
