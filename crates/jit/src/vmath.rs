@@ -209,8 +209,10 @@ impl Vm<'_, '_> {
     /// Two lanes branch on the mask instead of blending: the usual case has both lanes agree, and
     /// a (predicted) branch takes the chosen operand with no data dependence on the comparison,
     /// where a blend waits for the comparison and adds its own latency to the dependence chain
-    /// (measured on the tutorial rhs kernel: 453 → 383 ns per call for the inline math's
-    /// selects alone). Lanes that disagree blend in a cold block. With `rare` the condition is
+    /// (measured on the tutorial rhs kernel with its partial-pivoting selects: 453 → 383 ns per
+    /// call for the inline math's selects alone, 356 with the kernel's own; on the statically
+    /// pivoted rhs, with the cheaper `min`/`max`, 458 → 349 ns, scalar 292 ns: interleaved minima,
+    /// `benches/tutorial_kernel.rs`). Lanes that disagree blend in a cold block. With `rare` the condition is
     /// expected false in both lanes: one test of "any lane true"; otherwise the lane-mask bits are
     /// tested for all false, then all true. Results equal the blend's in every case.
     pub(crate) fn sel_many(&mut self, cond: V, pairs: &[(V, V)], rare: bool) -> Vec<V> {
