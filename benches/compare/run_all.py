@@ -13,7 +13,8 @@ tolerance; its time is ``sinew bench``'s median of 21 warm in-process runs of ``
 (states only, dense output at the 301 samples; parsing and compiling excluded, as the other tools'
 model building is), its error from one ``sinew simulate``. The ratios compare Sinew with each tool
 at the fastest run whose error is ≤ 1e-5 (Sinew at its own fastest such run), at equal
-``rtol = 1e-6``, and, for SciPy, with Sinew's fastest run at least as accurate as SciPy's.
+``rtol = 1e-6``, and, for SciPy (whose script reports the same max error), with Sinew's fastest run
+at least as accurate as SciPy's.
 """
 import argparse
 import json
@@ -38,7 +39,7 @@ def python(script, *args):
     return out
 
 
-SINEW_RTOLS = (1e-4, 3e-5, 2e-5, 1e-5, 1e-6, 1e-7, 1e-8)
+SINEW_RTOLS = (1e-3, 1e-4, 3e-5, 2e-5, 1e-5, 1e-6, 1e-7, 1e-8)
 SINEW_MODELS = (('sinew dopri5', str(alm.MODEL)), ('sinew native', '@tutorial'))
 
 
@@ -74,12 +75,14 @@ def scipy_runs(repeat):
     tutorial's tolerances and at ``rtol = 1e-6``; the script reports times and ``q1(3)``."""
     out = python('tutorial_scipy.py', '--repeat', str(repeat))
     rows = []
-    pat = re.compile(r'solve_ivp RK45 biceps_pulse 3 s \((.*?)\): ([\d.]+) ms.*q1\(3\) = (\S+)')
+    pat = re.compile(r'solve_ivp RK45 biceps_pulse 3 s \((.*?)\): ([\d.]+) ms.*q1\(3\) = ([^,\s]+)'
+                     r'(?:, max error (\S+))?')
     for m in pat.finditer(out):
         label = m.group(1)
         rtol = 1e-3 if 'tutorial' in label else 1e-6
         rows.append({'tool': 'scipy RK45', 'rtol': rtol, 'atol': 1e-6 if rtol == 1e-3 else 1e-8,
-                     'time_s': float(m.group(2)) / 1e3, 'q1_end': float(m.group(3))})
+                     'time_s': float(m.group(2)) / 1e3, 'q1_end': float(m.group(3)),
+                     'error': float(m.group(4)) if m.group(4) else None})
     return rows, out
 
 
@@ -118,9 +121,9 @@ def main():
         print(f"{r['tool']:16} {r['rtol']:7.0e} {r['atol']:7.0e} {r['time_s'] * 1e3:10.4f} "
               f"{r['error']:9.2e}")
     for r in scipy:
+        err = format(r['error'], '9.2e') if r['error'] is not None else 'n/a'
         print(f"{r['tool']:16} {r['rtol']:7.0e} {r['atol']:7.0e} {r['time_s'] * 1e3:10.4f} "
-              f"{'q1(3) off ' + format(r['q1_error'], '.1e'):>9}  (one solve_ivp across the "
-              'switches; the script reports only q1(3))')
+              f"{err:>9}  (one solve_ivp across the switches; q1(3) off {r['q1_error']:.1e})")
     print(f"sinew bench (in-process sinew::simulate with the 8 outputs, DOPRI5 rtol 1e-6 "
           f"atol 1e-8, median of 21): "
           f"{bench['simulate_s'] * 1e3:.4f} ms; (M, F) eval {bench['eval_ns']['mass_forcing']:.0f}"
@@ -151,11 +154,13 @@ def speedups(rows, scipy, sinew_tool):
             print(f"  scipy RK45 rtol {r['rtol']:.0e}: {r['time_s'] / s_equal['time_s']:.0f}x "
                   'Sinew at rtol 1e-6')
         # at equal or better accuracy: Sinew's fastest run whose max error over every state and
-        # sample is below SciPy's error in q1(3) alone
-        ok = [m for m in mine if m['error'] <= r['q1_error']]
+        # sample is at most SciPy's (the same measure)
+        if r['error'] is None:
+            continue
+        ok = [m for m in mine if m['error'] <= r['error']]
         if ok:
             m = min(ok, key=lambda m: m['time_s'])
-            print(f"  scipy RK45 rtol {r['rtol']:.0e} (q1(3) off {r['q1_error']:.1e}): "
+            print(f"  scipy RK45 rtol {r['rtol']:.0e} (max error {r['error']:.1e}): "
                   f"{r['time_s'] / m['time_s']:.0f}x Sinew at rtol {m['rtol']:.0e} "
                   f"(max error {m['error']:.1e})")
 

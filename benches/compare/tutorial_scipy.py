@@ -13,6 +13,8 @@ Sinew's default tolerances (``rtol=1e-6, atol=1e-8``) for a like-for-like figure
 per stage; the final state is printed so the run can be checked against Sinew's.
 """
 import argparse
+import json
+import pathlib
 import sys
 import time
 import timeit
@@ -197,13 +199,22 @@ def main():
     print(f'rhs (eval + numpy.linalg.solve): {per * 1e6:.2f} us')
 
     ts = np.linspace(0.0, 3.0, 301)
+    # the tight reference trajectory of the same run (DOP853 at 1e-12, tests/data), when present
+    ref_path = pathlib.Path(__file__).resolve().parents[2] / 'tests' / 'data' / 'arm_lever_checks.json'
+    ref = None
+    if ref_path.exists():
+        sc = next(s for s in json.loads(ref_path.read_text())['scenarios']
+                  if s['name'] == 'biceps_pulse')
+        if np.allclose(sc['t_eval'], ts):
+            ref = np.array(sc['x'])
     sims = []
     for label, kw in (('tutorial tolerances rtol=1e-3 atol=1e-6', {}),
                       ('rtol=1e-6 atol=1e-8', {'rtol': 1e-6, 'atol': 1e-8})):
         t_sim, sol = best(lambda: solve_ivp(rhs, (0.0, 3.0), x0, t_eval=ts, **kw), args.repeat)
         sims.append(t_sim)
+        err = '' if ref is None else f', max error {np.max(np.abs(sol.y.T - ref)):.3e}'
         print(f'solve_ivp RK45 biceps_pulse 3 s ({label}): {t_sim * 1e3:.1f} ms, nfev {sol.nfev}, '
-              f'status {sol.status}, q1(3) = {sol.y[0, -1]:.8f}')
+              f'status {sol.status}, q1(3) = {sol.y[0, -1]:.8f}{err}')
     print(f'total as the tutorial runs it (derive + lambdify + fsolve + simulation): '
           f'{t_derive + t_lam + t_init + sims[0]:.3f} s')
 
