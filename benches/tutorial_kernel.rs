@@ -193,8 +193,31 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
     eval_c(&mut g, &c_inputs(t, &x, &r, &p));
     g.finish();
 
+    // Library calls only (no two-lane inline pairs): what pairing buys, in the same run.
+    let unpaired = Kernel::from_ir(
+        k.ir().clone(),
+        &CompileOptions {
+            pair_calls: false,
+            ..CompileOptions::default()
+        },
+    )
+    .expect("compiles");
+    let mut ev_unpaired = unpaired.evaluator();
+    for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
+        ev_unpaired.set_input(i, a).expect("lengths of the model");
+    }
+    ev_unpaired.run();
+
     // The same calls again, interleaved; SymPy's C (when linked) last, as the reference.
     let mut fns: Vec<Timed<'_>> = vec![
+        (
+            "jit evaluator, library calls unpaired",
+            Box::new(|| {
+                ev_unpaired.input_mut(1)[0] = black_box(x[0]);
+                ev_unpaired.run();
+                black_box(ev_unpaired.output(1)[9]);
+            }),
+        ),
         (
             "jit evaluator (prelude cached)",
             Box::new(|| {

@@ -27,6 +27,7 @@ use crate::error::{JitError, Result};
 use crate::ir::{F64, Function, Inst};
 use crate::math;
 use crate::op::{BinaryOp, MathFn, UnaryOp};
+use crate::passes::partner;
 use crate::vmath::Vm;
 
 /// Scalar or two lanes at once.
@@ -44,6 +45,9 @@ pub(crate) struct Mode {
     pub(crate) inline_math: bool,
     /// The ISA has a fused multiply-add (used in the inline polynomials).
     pub(crate) fma: bool,
+    /// Scalar code without inline math: evaluate two adjacent calls of the same kind
+    /// ([`pair_key`]) as one two-lane inline evaluation.
+    pub(crate) pair_calls: bool,
 }
 
 /// True for the functions [`crate::vmath`] implements inline.
@@ -149,6 +153,7 @@ pub(crate) fn define(
             lanes: mode.lanes,
             inline_math: mode.inline_math,
             fma: mode.fma,
+            pair_calls: mode.pair_calls && mode.lanes == Lanes::One && !mode.inline_math,
         };
         e.body(f, plan, c)?;
         b.finalize(module.target_config());
@@ -169,6 +174,7 @@ struct Emitter<'a, 'b, 'm> {
     lanes: Lanes,
     inline_math: bool,
     fma: bool,
+    pair_calls: bool,
 }
 
 type CValue = cranelift_codegen::ir::Value;
@@ -312,6 +318,35 @@ impl<'b> Emitter<'_, 'b, '_> {
         Ok(params)
     }
 
+    /// One two-lane inline evaluation of the scalar calls `first` (argument `a`) and `second`
+    /// (argument `b`), both of kind `inst` ([`pair_key`]): the results per lane, `[sin, cos]` for
+    /// a `sincos`. The lanes are independent, so each result is what the two-lane kernel computes
+    /// for that argument.
+    fn paired(&mut self, inst: Inst, a: CValue, b: CValue) -> Result<Vec<(CValue, CValue)>> {
+        let x = self.b.ins().scalar_to_vector(types::F64X2, a);
+        let x = self.b.ins().insertlane(x, b, 1);
+        let saved = self.lanes;
+        self.lanes = Lanes::Two;
+        let r = match inst {
+            Inst::Call(g, _) => self.inline_call(g, x).map(|v| vec![v]),
+            Inst::SinCos(_) => {
+                let (s, c, big) = self.vm().sincos(x);
+                self.with_fallback(Callee::SinCos, x, big, &[s, c])
+            }
+            _ => Err(codegen_err("only calls pair")),
+        };
+        self.lanes = saved;
+        Ok(r?
+            .into_iter()
+            .map(|v| {
+                (
+                    self.b.ins().extractlane(v, 0),
+                    self.b.ins().extractlane(v, 1),
+                )
+            })
+            .collect())
+    }
+
     /// A constant: `f64const`, or for two lanes a 128-bit constant-pool load (which instructions
     /// can take as a memory operand, unlike a splat).
     fn constant(&mut self, c: f64) -> CValue {
@@ -417,6 +452,41 @@ impl<'b> Emitter<'_, 'b, '_> {
             });
             if let Some(e) = arg_err {
                 return Err(e);
+            }
+            if let Some(g) = partner(f, i, range.end).filter(|_| self.pair_calls) {
+                let l = g - i;
+                let mut b_arg = None;
+                f.insts[g].for_each_arg(|a| b_arg = Some(a));
+                if let Some(b_arg) = b_arg {
+                    let b = self.operand(
+                        f,
+                        plan,
+                        &range,
+                        &mut vals,
+                        &mut in_ptr,
+                        in_pp,
+                        scratch,
+                        b_arg,
+                    )?;
+                    let r = self.paired(inst, args[0], b)?;
+                    for (k, &(v0, v1)) in r.iter().enumerate() {
+                        for (at, v) in [(i + k, v0), (g + k, v1)] {
+                            self.define_value(
+                                at,
+                                v,
+                                plan,
+                                &mut vals,
+                                scratch,
+                                stores.get(&at).unwrap_or(&no_stores),
+                                &mut out_ptr,
+                                out_pp,
+                                store_flags,
+                            );
+                        }
+                    }
+                    i = g + l;
+                    continue;
+                }
             }
             let value = match inst {
                 Inst::Const(F64(x)) => self.constant(x),

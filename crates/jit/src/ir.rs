@@ -212,6 +212,27 @@ impl Function {
         self.insts.is_empty() && self.results.iter().all(Vec::is_empty)
     }
 
+    /// How the scalar kernel (with [`CompileOptions::pair_calls`](crate::CompileOptions)) evaluates
+    /// this function's `exp`, `log`, `tanh`, `sin`, `cos` and `sincos` calls: `(paired, single)`,
+    /// the number of calls evaluated two at a time inline and the number left to the library.
+    /// Ignores chunk boundaries (a pair never straddles one).
+    pub fn paired_calls(&self) -> (usize, usize) {
+        let (mut paired, mut single) = (0, 0);
+        let mut i = 0;
+        while i < self.insts.len() {
+            if let Some(g) = crate::passes::partner(self, i, self.insts.len()) {
+                paired += 2;
+                i = 2 * g - i; // past the partner (and its `cos.of`)
+            } else {
+                if crate::passes::pair_key(&self.insts[i]).is_some() {
+                    single += 1;
+                }
+                i += 1;
+            }
+        }
+        (paired, single)
+    }
+
     /// Counts of instructions by kind.
     pub fn op_counts(&self) -> OpCounts {
         let mut c = OpCounts::default();

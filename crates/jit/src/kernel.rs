@@ -56,6 +56,12 @@ pub struct CompileOptions {
     /// `examples/x2_ratio.rs`) and compiles ~3× slower, while the call-based default stays bit-identical
     /// to [`Ir::eval`] and [`emit_c`](crate::emit_c).
     pub inline_math: bool,
+    /// Evaluate pairs of independent `exp`, `log`, `tanh`, `sin`, `cos` or `sincos` calls of the
+    /// scalar variant as one two-lane inline evaluation each (default true; no effect with
+    /// [`inline_math`](Self::inline_math)). Paired results are within 2 ulp of Rust's `f64`
+    /// functions, as inline ones are; with this off the scalar variant is bit-identical to
+    /// [`Ir::eval`] and [`emit_c`](crate::emit_c).
+    pub pair_calls: bool,
 }
 
 impl Default for CompileOptions {
@@ -65,6 +71,7 @@ impl Default for CompileOptions {
             verifier: cfg!(debug_assertions),
             chunk: DEFAULT_CHUNK,
             inline_math: false,
+            pair_calls: true,
         }
     }
 }
@@ -174,6 +181,7 @@ impl Kernel {
                 lanes,
                 inline_math: lanes == Lanes::Two || options.inline_math,
                 fma,
+                pair_calls: options.pair_calls,
             };
             let suffix = if lanes == Lanes::Two { "_x2" } else { "" };
             let mut chunks = |f: &Function, p: &Plan| -> Result<Vec<FuncId>> {

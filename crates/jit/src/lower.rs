@@ -8,7 +8,7 @@ use crate::factor::factor_products;
 use crate::hoist::hoist;
 use crate::ir::{ArrayDecl, Function, Ir, Value};
 use crate::op::{BinaryOp, MathFn, MathFn2, UnaryOp};
-use crate::passes::{dce, fold_negations, merge_sincos, schedule};
+use crate::passes::{dce, fold_negations, merge_sincos, pair_calls, schedule};
 use crate::rewrite::Builder;
 use crate::spec::KernelSpec;
 
@@ -111,8 +111,8 @@ pub fn lower(arena: &Arena, spec: &KernelSpec, options: &LowerOptions) -> Result
     let ir = hoist(&f, options.hoist);
     Ok(Ir {
         name: ir.name,
-        prelude: schedule(&ir.prelude),
-        main: schedule(&ir.main),
+        prelude: pair_calls(&schedule(&ir.prelude)),
+        main: pair_calls(&schedule(&ir.main)),
     })
 }
 

@@ -271,3 +271,112 @@ pub(crate) fn schedule(f: &Function) -> Function {
     }
     finish(f, b, |v| map[v.index()].expect("scheduled"))
 }
+
+/// The kind of a call the scalar code generator evaluates two at a time (one `f64x2` inline
+/// evaluation, [`crate::vmath`]), or `None`. Kinds: `exp`, `log`, `tanh`, `sin`, `cos`, `sincos`.
+pub(crate) fn pair_key(inst: &Inst) -> Option<u8> {
+    match *inst {
+        Inst::Call(MathFn::Exp, _) => Some(0),
+        Inst::Call(MathFn::Log, _) => Some(1),
+        Inst::Call(MathFn::Tanh, _) => Some(2),
+        Inst::Call(MathFn::Sin, _) => Some(3),
+        Inst::Call(MathFn::Cos, _) => Some(4),
+        Inst::SinCos(_) => Some(5),
+        _ => None,
+    }
+}
+
+/// The partner of the call at `i` when the scalar code generator evaluates the two together: the
+/// call of the same kind ([`pair_key`]) right after it (after its `cos.of` for a `sincos`), before
+/// `end`, whose argument is not `i`'s result.
+pub(crate) fn partner(f: &Function, i: usize, end: usize) -> Option<usize> {
+    let key = pair_key(&f.insts[i])?;
+    let g = i + if matches!(f.insts[i], Inst::SinCos(_)) {
+        2
+    } else {
+        1
+    };
+    let second = f.insts.get(g).filter(|_| g < end)?;
+    let mut arg = None;
+    second.for_each_arg(|a| arg = Some(a));
+    (pair_key(second) == Some(key) && arg?.index() < i).then_some(g)
+}
+
+/// How far ahead (in instructions) [`pair_calls`] looks for a partner.
+const PAIR_WINDOW: usize = 4096;
+
+/// Makes calls of the same kind ([`pair_key`]) adjacent in pairs, so that the scalar code
+/// generator can evaluate both in one two-lane inline evaluation instead of two library calls.
+/// Each unpaired call `c` takes as partner the next call of its kind (within [`PAIR_WINDOW`]) that
+/// does not depend on it; `c` moves down next to its partner, together with the values between
+/// them that depend on `c` (which move right after the pair), so the order stays topological.
+/// The tutorial's `(M, F)` kernel has 4 `sincos`, 8 `exp`, 2 `log` and 2 `tanh`: 8 pairs.
+pub(crate) fn pair_calls(f: &Function) -> Function {
+    let n = f.insts.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut paired = vec![false; n];
+    // `mark[v] == s` when `v` depends on the call tried with stamp `s` (every call is tried as the
+    // first of a pair at most once, so stamps are unique).
+    let mut mark = vec![0usize; n];
+    let len = |i: usize| {
+        if matches!(f.insts[i], Inst::SinCos(_)) {
+            2
+        } else {
+            1
+        }
+    };
+    let mut p = 0;
+    while p < n {
+        let i = order[p];
+        let key = pair_key(&f.insts[i]);
+        let (Some(k), false) = (key, paired[i]) else {
+            p += 1;
+            continue;
+        };
+        let l1 = len(i);
+        let stamp = i + 1;
+        for s in &order[p..p + l1] {
+            mark[*s] = stamp;
+        }
+        let mut found = None;
+        let end = n.min(p + PAIR_WINDOW);
+        let mut q = p + l1;
+        while q < end {
+            let c = order[q];
+            let mut dep = false;
+            f.insts[c].for_each_arg(|a| dep |= mark[a.index()] == stamp);
+            if dep {
+                mark[c] = stamp;
+            } else if pair_key(&f.insts[c]) == Some(k) && !paired[c] {
+                found = Some(q);
+                break;
+            }
+            q += 1;
+        }
+        let Some(q) = found else {
+            p += l1;
+            continue;
+        };
+        let c = order[q];
+        let l2 = len(c);
+        let between = &order[p + l1..q];
+        let mut seg: Vec<usize> = between
+            .iter()
+            .copied()
+            .filter(|&v| mark[v] != stamp)
+            .collect();
+        seg.extend_from_slice(&order[p..p + l1]);
+        seg.extend_from_slice(&order[q..q + l2]);
+        seg.extend(between.iter().copied().filter(|&v| mark[v] == stamp));
+        order[p..q + l2].copy_from_slice(&seg);
+        paired[i] = true;
+        paired[c] = true;
+    }
+    let mut b = Builder::new();
+    let mut map: Vec<Option<Value>> = vec![None; n];
+    for &i in &order {
+        let new = f.insts[i].map_args(|a| map[a.index()].expect("paired order is topological"));
+        map[i] = Some(b.push_unique(new));
+    }
+    finish(f, b, |v| map[v.index()].expect("scheduled"))
+}

@@ -214,14 +214,23 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
     let spec = at.spec(&roots);
     let ir = Ir::lower(&a, &spec).unwrap();
     let plain = unfactored(&a, &spec);
+    // Library calls only: bit-identical to the interpreter.
     let k = Kernel::from_ir(
         ir.clone(),
         &CompileOptions {
             x2: true,
+            pair_calls: false,
             ..CompileOptions::default()
         },
     )
     .unwrap();
+    // The default scalar kernel: adjacent calls of one kind evaluated two at a time inline.
+    let paired = Kernel::from_ir(ir.clone(), &CompileOptions::default()).unwrap();
+    let (n_paired, n_single) = {
+        let (a, b) = ir.prelude().paired_calls();
+        let (c, d) = ir.main().paired_calls();
+        (a + c, b + d)
+    };
     // The scalar kernel with inline math: what each lane of the two-lane variant must equal.
     let inline = Kernel::from_ir(
         ir.clone(),
@@ -237,6 +246,7 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         &CompileOptions {
             x2: true,
             chunk: 3,
+            pair_calls: false,
             ..CompileOptions::default()
         },
     )
@@ -256,6 +266,8 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
         k.eval(&ins, &mut [&mut jit]).unwrap();
         let mut jit_inline = vec![0.0; n];
         inline.eval(&ins, &mut [&mut jit_inline]).unwrap();
+        let mut jit_paired = vec![0.0; n];
+        paired.eval(&ins, &mut [&mut jit_paired]).unwrap();
         for (i, x) in arrays.iter().enumerate() {
             ev.input_mut(i).copy_from_slice(x);
         }
@@ -294,6 +306,15 @@ fn check(recipes: &[E], points: &[[f64; N_ATOMS]]) -> Result<(), TestCaseError> 
                 ctx()
             );
             prop_assert!(same(ev.output(0)[j], jit[j]), "evaluator: {}", ctx());
+            // A paired call computes what the inline code computes, an unpaired one what the
+            // library computes: with all pairable calls paired the kernel is the inline kernel,
+            // with none the library one (mixed kernels have no exact oracle here; see
+            // tests/pairing.rs).
+            if n_single == 0 {
+                prop_assert!(same(jit_paired[j], jit_inline[j]), "paired: {}", ctx());
+            } else if n_paired == 0 {
+                prop_assert!(same(jit_paired[j], jit[j]), "unpaired: {}", ctx());
+            }
             prop_assert!(same(chunked_jit[j], jit[j]), "chunked: {}", ctx());
             prop_assert!(
                 same(ev2.output(0)[j][pi % 2], jit_inline[j]),
@@ -404,7 +425,9 @@ proptest! {
         let spec = at.spec(&[root, b]);
         let ir = unfactored(&a, &spec);
         prop_assert_eq!(ir.op_counts().by_name("pow"), Ir::lower(&a, &at.spec(&[b])).unwrap().op_counts().by_name("pow"));
-        let kern = Kernel::from_ir(ir, &CompileOptions::default()).unwrap();
+        // Library calls (bit-identical to the interpreter), so only the chain differs.
+        let opts = CompileOptions { pair_calls: false, ..CompileOptions::default() };
+        let kern = Kernel::from_ir(ir, &opts).unwrap();
         for v in &points {
             let arrays = Atoms::arrays(v);
             let ins: Vec<&[f64]> = arrays.iter().map(|x| x.as_slice()).collect();
@@ -414,7 +437,11 @@ proptest! {
             if signed_zero_min_max(&a, &[b], v, &at) {
                 continue; // the reference's sign of zero is unspecified here (see module docs)
             }
-            prop_assert!(same(y[1], r[1]));
+            // The base itself may hold an integral float power (`x²·x^-6.0` is built as
+            // `x^-4.0`), the documented non-bit-exact lowering: then it is compared below only.
+            if !float_integer_power(&a, &[b]) {
+                prop_assert!(same(y[1], r[1]));
+            }
             let base_v = r[1];
             // Where the chain over- or underflows differently from powf, both are extreme values;
             // compare only where the exact result is a normal double.

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use common::{same, synthetic, synthetic_inputs};
-use sinew_jit::{Kernel, KernelSpec, emit_c};
+use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, emit_c};
 use sinew_sym::{Arena, Cmp, Func};
 
 fn gcc() -> Option<&'static str> {
@@ -86,6 +86,15 @@ fn run_c(kernel: &Kernel, points: &[Vec<Vec<f64>>], tag: &str) -> Vec<Vec<Vec<f6
     res
 }
 
+/// The kernel with library calls only (no inline pairs): what the C file computes, bit for bit.
+fn library_kernel(a: &Arena, spec: &KernelSpec) -> Kernel {
+    let opts = CompileOptions {
+        pair_calls: false,
+        ..CompileOptions::default()
+    };
+    Kernel::from_ir(Ir::lower(a, spec).unwrap(), &opts).unwrap()
+}
+
 fn cross_check(kernel: &Kernel, points: &[Vec<Vec<f64>>], tag: &str) -> usize {
     let c = run_c(kernel, points, tag);
     let mut compared = 0;
@@ -137,7 +146,7 @@ fn c_matches_jit_on_every_function_kind() {
         .input("u", [x, y])
         .params("p", [p])
         .output("f", outs.clone());
-    let k = Kernel::compile(&a, &spec).unwrap();
+    let k = library_kernel(&a, &spec);
     let specials = [
         0.0,
         -0.0,
@@ -170,7 +179,7 @@ fn c_matches_jit_on_a_synthetic_model() {
         return;
     }
     let s = synthetic(1500, 7);
-    let k = Kernel::compile(&s.arena, &s.spec).unwrap();
+    let k = library_kernel(&s.arena, &s.spec);
     assert!(k.ir().op_counts().operations() > 1000);
     let points: Vec<Vec<Vec<f64>>> = (0..4).map(|i| synthetic_inputs(&s, 100 + i)).collect();
     cross_check(&k, &points, "synthetic");
