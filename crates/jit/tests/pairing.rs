@@ -25,7 +25,7 @@ fn points(n_inputs: usize) -> Vec<Vec<f64>> {
         -746.0,
         1e-310,
     ];
-    let mut rng = Rng(0x5eed_0f_9a1e);
+    let mut rng = Rng(0x5eed_f00d_9a1e);
     let mut pts = Vec::new();
     for k in 0..400 {
         pts.push(
