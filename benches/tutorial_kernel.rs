@@ -30,7 +30,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use sinew::jit::{CompileOptions, Ir, Kernel, KernelSpec};
+use sinew::jit::{CompileOptions, Ir, Kernel, KernelSpec, LowerOptions};
 use sinew::{BuildOptions, CompiledModel, OdeModel};
 
 const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm_lever.json");
@@ -193,9 +193,14 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
     eval_c(&mut g, &c_inputs(t, &x, &r, &p));
     g.finish();
 
-    // Library calls only (no two-lane inline pairs): what pairing buys, in the same run.
+    // Library calls only (no two-lane inline pairs) and no fused multiply-adds: the kernel that is
+    // bit-identical to the interpreter and to the C file, for what pairing and contraction buy.
+    let uncontracted = LowerOptions {
+        contract: false,
+        ..LowerOptions::default()
+    };
     let unpaired = Kernel::from_ir(
-        k.ir().clone(),
+        Ir::lower_with(&model.arena, &mass_forcing_spec(model), &uncontracted).expect("lowers"),
         &CompileOptions {
             pair_calls: false,
             ..CompileOptions::default()
@@ -211,7 +216,7 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
     // The same calls again, interleaved; SymPy's C (when linked) last, as the reference.
     let mut fns: Vec<Timed<'_>> = vec![
         (
-            "jit evaluator, library calls unpaired",
+            "jit evaluator, bit-identical (library calls, no fma)",
             Box::new(|| {
                 ev_unpaired.input_mut(1)[0] = black_box(x[0]);
                 ev_unpaired.run();

@@ -535,6 +535,21 @@ impl<'b> Emitter<'_, 'b, '_> {
                         BinaryOp::Max => ins.fmax(a, c),
                     }
                 }
+                Inst::MulAdd(..) if self.fma || self.lanes == Lanes::One => {
+                    // Without a hardware FMA Cranelift calls the library's `fma` (exact, slow).
+                    self.b.ins().fma(args[0], args[1], args[2])
+                }
+                Inst::MulAdd(..) => {
+                    // Two lanes without a hardware FMA: the library's `fma` per lane.
+                    let lane = |e: &mut Self, l: u8| {
+                        let [a, b, c] =
+                            [args[0], args[1], args[2]].map(|v| e.b.ins().extractlane(v, l));
+                        e.b.ins().fma(a, b, c)
+                    };
+                    let (l0, l1) = (lane(self, 0), lane(self, 1));
+                    let v = self.b.ins().scalar_to_vector(types::F64X2, l0);
+                    self.b.ins().insertlane(v, l1, 1)
+                }
                 Inst::Call(g, _) if self.inline_math && has_inline(g) => {
                     self.inline_call(g, args[0])?
                 }

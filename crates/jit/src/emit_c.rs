@@ -156,6 +156,7 @@ fn emit_function(s: &mut String, name: &str, params: &[String], f: &Function, pr
                 BinaryOp::Min => format!("sinew_fmin({a}, {b})"),
                 BinaryOp::Max => format!("sinew_fmax({a}, {b})"),
             },
+            Inst::MulAdd(a, b, c) => format!("fma({a}, {b}, {c})"),
             Inst::Call(g, a) => match g {
                 MathFn::Asinh | MathFn::Acosh | MathFn::Atanh => {
                     format!("sinew_{}({a})", g.name())

@@ -41,6 +41,7 @@ impl Function {
                 Inst::Load { array, index } => inputs[array as usize][index as usize],
                 Inst::Unary(op, a) => op.apply(v[a.index()]),
                 Inst::Binary(op, a, b) => op.apply(v[a.index()], v[b.index()]),
+                Inst::MulAdd(a, b, c) => v[a.index()].mul_add(v[b.index()], v[c.index()]),
                 Inst::Call(f, a) => f.apply(v[a.index()]),
                 Inst::Call2(f, a, b) => f.apply(v[a.index()], v[b.index()]),
                 Inst::SinCos(a) => v[a.index()].sin(),

@@ -61,6 +61,9 @@ pub enum Inst {
     Unary(UnaryOp, Value),
     /// A native two-argument operation.
     Binary(BinaryOp, Value, Value),
+    /// `a·b + c` rounded once (a fused multiply-add), made by the contraction pass
+    /// ([`LowerOptions::contract`](crate::LowerOptions)).
+    MulAdd(Value, Value, Value),
     /// A call of a one-argument math function.
     Call(MathFn, Value),
     /// A call of a two-argument math function.
@@ -96,6 +99,11 @@ impl Inst {
                 f(a);
                 f(b)
             }
+            Inst::MulAdd(a, b, c) => {
+                f(a);
+                f(b);
+                f(c)
+            }
             Inst::Select {
                 lhs,
                 rhs,
@@ -120,6 +128,7 @@ impl Inst {
             Inst::SinCos(a) => Inst::SinCos(f(a)),
             Inst::CosOf(a) => Inst::CosOf(f(a)),
             Inst::Binary(op, a, b) => Inst::Binary(op, f(a), f(b)),
+            Inst::MulAdd(a, b, c) => Inst::MulAdd(f(a), f(b), f(c)),
             Inst::Call2(op, a, b) => Inst::Call2(op, f(a), f(b)),
             Inst::Select {
                 cmp,
@@ -144,6 +153,7 @@ impl Inst {
             Inst::Load { .. } => OpKind::Load,
             Inst::Unary(op, _) => OpKind::Unary(op),
             Inst::Binary(op, ..) => OpKind::Binary(op),
+            Inst::MulAdd(..) => OpKind::MulAdd,
             Inst::Call(f, _) => OpKind::Call(f),
             Inst::Call2(f, ..) => OpKind::Call2(f),
             Inst::SinCos(_) => OpKind::SinCos,
@@ -319,6 +329,8 @@ pub enum OpKind {
     Unary(UnaryOp),
     /// A native binary operation.
     Binary(BinaryOp),
+    /// A fused multiply-add.
+    MulAdd,
     /// A one-argument math call.
     Call(MathFn),
     /// A two-argument math call.
@@ -345,6 +357,7 @@ impl OpKind {
             OpKind::SinCos => "sincos",
             OpKind::CosOf => "cos.of",
             OpKind::Select => "select",
+            OpKind::MulAdd => "fma",
         }
     }
 

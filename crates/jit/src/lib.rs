@@ -94,6 +94,6 @@ pub use emit_c::emit_c;
 pub use error::{JitError, Result};
 pub use ir::{ArrayDecl, F64, Function, Inst, Ir, OpCounts, OpKind, Value};
 pub use kernel::{CompileOptions, DEFAULT_CHUNK, Evaluator, EvaluatorX2, Kernel, RawKernelFn};
-pub use lower::{LowerOptions, MAX_FLOAT_POWI, lower};
+pub use lower::{LowerOptions, MAX_FLOAT_POWI, host_has_fma, lower};
 pub use op::{BinaryOp, MathFn, MathFn2, UnaryOp, maximum, minimum};
 pub use spec::{CACHE_NAME, InputArray, KernelSpec, OutputArray};

@@ -8,7 +8,7 @@ use crate::factor::factor_products;
 use crate::hoist::hoist;
 use crate::ir::{ArrayDecl, Function, Ir, Value};
 use crate::op::{BinaryOp, MathFn, MathFn2, UnaryOp};
-use crate::passes::{dce, fold_negations, merge_sincos, pair_calls, schedule};
+use crate::passes::{contract, dce, fold_negations, merge_sincos, pair_calls, schedule};
 use crate::rewrite::Builder;
 use crate::spec::KernelSpec;
 
@@ -26,6 +26,31 @@ pub struct LowerOptions {
     /// symbolic interpreter's left-to-right products by a few ulps; false keeps every product in
     /// the symbolic factor order (bit-identical to [`sinew_sym::Arena::eval_many`]).
     pub factor: bool,
+    /// Fuse each product used once, by a sum or difference, into a fused multiply-add
+    /// ([`Inst::MulAdd`](crate::Inst::MulAdd), see the `passes` module). Default: true when this
+    /// CPU has a hardware FMA ([`host_has_fma`]; x86-64 FMA3, always on AArch64). Each fused
+    /// operation rounds once instead of twice (at least as accurate) and costs one instruction
+    /// instead of two; the interpreter and the C emitter compute the same `fma`, so kernels stay
+    /// bit-identical to them, but results differ in the last bits from an uncontracted lowering
+    /// and so between machines with and without FMA. False for reproducibility across machines.
+    pub contract: bool,
+}
+
+/// True when this CPU has a hardware fused multiply-add (the default of
+/// [`LowerOptions::contract`]).
+pub fn host_has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(target_arch = "aarch64")]
+    {
+        true
+    }
+    #[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+    {
+        false
+    }
 }
 
 impl Default for LowerOptions {
@@ -33,6 +58,7 @@ impl Default for LowerOptions {
         LowerOptions {
             hoist: true,
             factor: true,
+            contract: host_has_fma(),
         }
     }
 }
@@ -109,10 +135,18 @@ pub fn lower(arena: &Arena, spec: &KernelSpec, options: &LowerOptions) -> Result
     }
     let f = merge_sincos(&dce(&fold_negations(&f)));
     let ir = hoist(&f, options.hoist);
+    let finish = |g: &Function| {
+        let g = if options.contract {
+            dce(&contract(g))
+        } else {
+            g.clone()
+        };
+        pair_calls(&schedule(&g))
+    };
     Ok(Ir {
         name: ir.name,
-        prelude: pair_calls(&schedule(&ir.prelude)),
-        main: pair_calls(&schedule(&ir.main)),
+        prelude: finish(&ir.prelude),
+        main: finish(&ir.main),
     })
 }
 

@@ -380,3 +380,43 @@ pub(crate) fn pair_calls(f: &Function) -> Function {
     }
     finish(f, b, |v| map[v.index()].expect("scheduled"))
 }
+
+/// Fuses every product used only by one sum or difference into it, as one fused multiply-add
+/// ([`Inst::MulAdd`], one rounding instead of two): `x + a·b` and `a·b + x` → `fma(a, b, x)`,
+/// `x − a·b` → `fma(−a, b, x)`, `a·b − y` → `fma(a, b, −y)` (code generators fold the negations
+/// into `vfnmadd`/`vfmsub`). A product with another use stays a product. Leaves the fused
+/// products dead (run [`dce`] after).
+pub(crate) fn contract(f: &Function) -> Function {
+    let uses = use_counts(f);
+    let mut b = Builder::new();
+    let mut map: Vec<Value> = Vec::with_capacity(f.insts.len());
+    let product = |v: Value| match f.insts[v.index()] {
+        Inst::Binary(BinaryOp::Mul, a, c) if uses[v.index()] == 1 => Some((a, c)),
+        _ => None,
+    };
+    for inst in &f.insts {
+        let fused = match *inst {
+            Inst::Binary(op @ (BinaryOp::Add | BinaryOp::Sub), x, y) => {
+                match (product(x), product(y), op) {
+                    (Some((p, q)), _, BinaryOp::Add) => Some((p, q, y, false, false)),
+                    (_, Some((p, q)), BinaryOp::Add) => Some((p, q, x, false, false)),
+                    (_, Some((p, q)), _) => Some((p, q, x, true, false)),
+                    (Some((p, q)), None, _) => Some((p, q, y, false, true)),
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        let new = match fused {
+            Some((p, q, other, neg_product, neg_other)) => {
+                let (p, q, other) = (map[p.index()], map[q.index()], map[other.index()]);
+                let p = if neg_product { b.neg(p) } else { p };
+                let other = if neg_other { b.neg(other) } else { other };
+                b.push(Inst::MulAdd(p, q, other))
+            }
+            None => b.push(inst.map_args(|a| map[a.index()])),
+        };
+        map.push(new);
+    }
+    finish(f, b, |v| map[v.index()])
+}

@@ -43,6 +43,7 @@ impl fmt::Display for Function {
                 }
                 Inst::Unary(op, a) => writeln!(f, "    v{i} = {} {a}", op.name())?,
                 Inst::Binary(op, a, b) => writeln!(f, "    v{i} = {} {a}, {b}", op.name())?,
+                Inst::MulAdd(a, b, c) => writeln!(f, "    v{i} = fma {a}, {b}, {c}")?,
                 Inst::Call(g, a) => writeln!(f, "    v{i} = call {} {a}", g.name())?,
                 Inst::Call2(g, a, b) => writeln!(f, "    v{i} = call {} {a}, {b}", g.name())?,
                 Inst::Select {

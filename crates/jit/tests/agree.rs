@@ -33,8 +33,10 @@ use sinew_sym::{Arena, Cmp, Expr, Func, Func2, Node};
 
 /// `spec` lowered without product factoring (see the module docs).
 fn unfactored(a: &Arena, spec: &KernelSpec) -> Ir {
+    // Neither reassociated nor contracted: the symbolic interpreter's operations exactly.
     let options = LowerOptions {
         factor: false,
+        contract: false,
         ..LowerOptions::default()
     };
     Ir::lower_with(a, spec, &options).unwrap()

@@ -16,7 +16,12 @@ use sinew_jit::{Ir, Kernel, KernelSpec, LowerOptions};
 use sinew_sym::{Arena, Expr, Node};
 
 fn options(hoist: bool, factor: bool) -> LowerOptions {
-    LowerOptions { hoist, factor }
+    // Uncontracted, so that products are counted as products.
+    LowerOptions {
+        hoist,
+        factor,
+        contract: false,
+    }
 }
 
 fn fmuls(ir: &Ir) -> usize {
@@ -41,7 +46,7 @@ fn a_shared_sub_product_is_computed_once() {
         .input("x", [x_a, x_b, x_c, x_d, x_e])
         .output("y", [a.add(p1, p2)]);
     let plain = Ir::lower_with(&a, &spec, &options(true, false)).unwrap();
-    let factored = Ir::lower(&a, &spec).unwrap();
+    let factored = Ir::lower_with(&a, &spec, &options(true, true)).unwrap();
     // Left to right: a·d, ·b, ·c and a·e, ·b, ·c. Factored: a·b·c once, then ·d and ·e.
     assert_eq!(fmuls(&plain), 6, "{plain}");
     assert_eq!(fmuls(&factored), 4, "{factored}");
@@ -66,7 +71,7 @@ fn parameter_parts_of_products_are_grouped_for_the_prelude() {
         .params("p", [p, q])
         .output("out", [a.product([p, x, q, y]), a.product([p, q, x])]);
     let plain = Ir::lower_with(&a, &spec, &options(true, false)).unwrap();
-    let factored = Ir::lower(&a, &spec).unwrap();
+    let factored = Ir::lower_with(&a, &spec, &options(true, true)).unwrap();
     // Unfactored: p·x, ·q, ·y in the main function (p·q·x is the prefix p·x·q).
     assert_eq!(plain.main().op_counts().by_name("fmul"), 3, "{plain}");
     // Factored: p·q in the prelude (cached); main computes (p·q)·x once, then ·y.
@@ -86,7 +91,7 @@ fn integer_powers_keep_their_chain() {
     let spec = KernelSpec::new("k")
         .input("x", [x, y, z, w])
         .output("out", [x7, a.product([x7, y, z]), a.product([x7, y, w])]);
-    let ir = Ir::lower(&a, &spec).unwrap();
+    let ir = Ir::lower_with(&a, &spec, &options(true, true)).unwrap();
     // x^7: x², x⁴, x·x², ·x⁴ (4); x^7·y once (1); ·z and ·w (2).
     assert_eq!(fmuls(&ir), 7, "{ir}");
     let v = [1.3f64, 0.7, 1.1, 0.9];
@@ -110,7 +115,7 @@ fn products_longer_than_the_flattening_cap_stay_correct() {
         .input("x", xs.iter().copied())
         .output("y", [long1, long2]);
     let plain = Ir::lower_with(&a, &spec, &options(true, false)).unwrap();
-    let factored = Ir::lower(&a, &spec).unwrap();
+    let factored = Ir::lower_with(&a, &spec, &options(true, true)).unwrap();
     assert!(fmuls(&factored) < fmuls(&plain), "{factored}");
     let v: Vec<f64> = (0..45).map(|i| 0.8 + 0.01 * i as f64).collect();
     let v = [v];

@@ -8,7 +8,16 @@ fn lower(a: &Arena, inputs: &[Expr], params: &[Expr], outs: &[Expr]) -> Ir {
         .input("x", inputs.iter().copied())
         .params("p", params.iter().copied())
         .output("y", outs.iter().copied());
-    Ir::lower(a, &spec).unwrap()
+    Ir::lower_with(a, &spec, &uncontracted()).unwrap()
+}
+
+/// The default options without contraction into `fma` (tested on its own below), so that each
+/// other rewrite shows in the printed IR as itself.
+fn uncontracted() -> LowerOptions {
+    LowerOptions {
+        contract: false,
+        ..LowerOptions::default()
+    }
 }
 
 fn count(ir: &Ir, name: &str) -> usize {
@@ -259,7 +268,7 @@ fn printed_ir_reads_like_clif() {
         .input("x", [q])
         .params("p", [l])
         .output("y", [e]);
-    let ir = Ir::lower(&a, &spec).unwrap();
+    let ir = Ir::lower_with(&a, &spec, &uncontracted()).unwrap();
     // The schedule loads `l` after the call, so it is not live (spilled) across it.
     let expected = "\
 function demo_prelude(x: f64[1], p: f64[1] const) -> (cache: f64[0]) {
@@ -278,5 +287,53 @@ function demo(x: f64[1], p: f64[1] const, cache: f64[0]) -> (y: f64[1]) {
     assert_eq!(
         ir.op_counts().to_string(),
         "load 2, store 1, fsub 1, fmul 2, sincos 1, cos.of 1, (operations 4)"
+    );
+}
+
+#[test]
+fn single_use_products_contract_into_fma() {
+    let a = Arena::new();
+    let [x, y, z, w] = ["x", "y", "z", "w"].map(|s| a.symbol(s));
+    let contracted = |outs: &[Expr]| {
+        let spec = KernelSpec::new("k")
+            .input("x", [x, y, z, w])
+            .output("y", outs.iter().copied());
+        let options = LowerOptions {
+            contract: true,
+            ..LowerOptions::default()
+        };
+        Ir::lower_with(&a, &spec, &options).unwrap()
+    };
+    // x + y·z: one fma, no product left.
+    let ir = contracted(&[a.add(x, a.mul(y, z))]);
+    assert_eq!(
+        (count(&ir, "fma"), count(&ir, "fmul"), count(&ir, "fadd")),
+        (1, 0, 0),
+        "{ir}"
+    );
+    // x − y·z = (−y)·z + x and y·z − x = y·z + (−x): the negation is an operand, not a rounding.
+    let ir = contracted(&[a.sub(x, a.mul(y, z))]);
+    assert_eq!(
+        (count(&ir, "fma"), count(&ir, "fneg"), count(&ir, "fsub")),
+        (1, 1, 0),
+        "{ir}"
+    );
+    assert!(ir.main().to_string().contains("fneg"), "{ir}");
+    // A product with a second use stays a product (fusing would compute it twice).
+    let p = a.mul(y, z);
+    let ir = contracted(&[a.add(x, p), a.add(w, a.mul(p, x))]);
+    assert_eq!(count(&ir, "fmul"), 1, "{ir}");
+    assert_eq!(count(&ir, "fma"), 1, "{ir}"); // w + p·x fuses; x + p cannot
+    // The interpreter rounds once, as the hardware does: (1 + 2⁻³⁰)² − 1 keeps the 2⁻⁶⁰ term that
+    // a rounded product loses.
+    let e = 1.0 + 2f64.powi(-30);
+    let ir = contracted(&[a.sub(a.mul(x, y), z)]);
+    let mut out = [0.0];
+    ir.eval(&[&[e, e, 1.0, 0.0]], &mut [&mut out]).unwrap();
+    assert_eq!(out[0], 2f64.powi(-29) + 2f64.powi(-60));
+    assert_eq!(
+        e * e - 1.0,
+        2f64.powi(-29),
+        "the unfused value, for contrast"
     );
 }

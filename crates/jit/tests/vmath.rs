@@ -311,7 +311,8 @@ fn tutorial_mix_kernel_has_the_mix_and_lanes_match_scalar_inline() {
     let arith: usize = ["fadd", "fsub", "fmul", "fdiv", "fneg"]
         .iter()
         .map(|n| c.by_name(n))
-        .sum();
+        .sum::<usize>()
+        + 2 * c.by_name("fma"); // a fused multiply-add is a product and a sum
     eprintln!("tutorial_like main: {arith} arithmetic; {c}");
     assert!(
         (540..=620).contains(&arith),
