@@ -409,7 +409,15 @@ pub(crate) fn contract(f: &Function) -> Function {
         };
         let new = match fused {
             Some((p, q, other, neg_product, neg_other)) => {
-                let (p, q, other) = (map[p.index()], map[q.index()], map[other.index()]);
+                let (mut p, mut q, other) = (map[p.index()], map[q.index()], map[other.index()]);
+                // Negate a constant factor (folded) or a negation (cancelled) when there is one,
+                // so that no `fneg` is left to compute.
+                let cheap = |b: &Builder, v: Value| {
+                    matches!(b.insts()[v.index()], Inst::Const(_) | Inst::Unary(UnaryOp::Neg, _))
+                };
+                if neg_product && !cheap(&b, p) && cheap(&b, q) {
+                    std::mem::swap(&mut p, &mut q);
+                }
                 let p = if neg_product { b.neg(p) } else { p };
                 let other = if neg_other { b.neg(other) } else { other };
                 b.push(Inst::MulAdd(p, q, other))
