@@ -131,6 +131,18 @@ fn compile(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
             )
         });
     }
+    // What call pairing costs at compile time (its inline two-lane math is more code).
+    let unpaired = CompileOptions {
+        pair_calls: false,
+        ..CompileOptions::default()
+    };
+    g.bench_function("cranelift (M, F), calls unpaired", |b| {
+        b.iter_batched(
+            || compiled.mass_forcing.ir().clone(),
+            |ir| Kernel::from_ir(ir, &unpaired).expect("compiles"),
+            BatchSize::SmallInput,
+        )
+    });
     g.finish();
 }
 

@@ -267,11 +267,11 @@ impl CompiledModel {
         } else {
             None
         };
-        let irs = [
+        let (irs_mf, irs_out, irs_rhs) = (
             Ir::lower(a, &mf)?,
             Ir::lower(a, &outs)?,
             Ir::lower(a, &rhs)?,
-        ];
+        );
         let constraint_irs = match levels(model).and_then(|ls| {
             ls.iter()
                 .map(|l| {
@@ -292,8 +292,16 @@ impl CompiledModel {
         };
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let opts = CompileOptions::default();
-        let [mass_forcing, outputs, rhs] = irs.map(|ir| Kernel::from_ir(ir, &opts));
+        // The integrators' hot kernels pair their calls (two-lane inline math, ~10% faster per
+        // evaluation, but ~1.6× the compile time); the kernels evaluated once per step or per
+        // output sample, or only for the initial state, call the library.
+        let hot = CompileOptions::default();
+        let opts = CompileOptions {
+            pair_calls: false,
+            ..CompileOptions::default()
+        };
+        let [mass_forcing, outputs, rhs] = [(irs_mf, &hot), (irs_out, &opts), (irs_rhs, &hot)]
+            .map(|(ir, o)| Kernel::from_ir(ir, o));
         let (mass_forcing, outputs, rhs) = (mass_forcing?, outputs?, rhs?);
         let jacobian = jacobian_ir
             .map(|ir| Kernel::from_ir(ir, &opts))

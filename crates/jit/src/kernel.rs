@@ -53,8 +53,8 @@ pub struct CompileOptions {
     /// `f64` functions (see the crate docs), not bit-identical to the interpreter. Default off
     /// because it does not pay for one lane: on the tutorial-mix bench kernel the scalar inline
     /// kernel measured ~9% *slower* than calling the library (342 vs 314 ns per evaluation,
-    /// `examples/x2_ratio.rs`) and compiles ~3× slower, while the call-based default stays bit-identical
-    /// to [`Ir::eval`] and [`emit_c`](crate::emit_c).
+    /// `examples/x2_ratio.rs`) and compiles ~3× slower; [`pair_calls`](Self::pair_calls) is
+    /// what pays (two calls for the price of one).
     pub inline_math: bool,
     /// Evaluate pairs of independent `exp`, `log`, `tanh`, `sin`, `cos` or `sincos` calls of the
     /// scalar variant as one two-lane inline evaluation each (default true; no effect with

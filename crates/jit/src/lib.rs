@@ -3,8 +3,9 @@
 //! The pipeline: a [`KernelSpec`] names input arrays of atoms and output arrays of expressions of a
 //! [`sinew_sym::Arena`]; [`Ir::lower`] turns it into a flat SSA [`Ir`] (CSE, constant pooling and
 //! folding, power chains, shared sub-products of products computed once, `sincos` pairing,
-//! negations folded into subtractions, dead values removed) split into a parameter *prelude* and a
-//! *main* function; [`Kernel::compile`] JIT-compiles both with Cranelift. The IR prints as text, counts its operations ([`Ir::op_counts`]), has an
+//! negations folded into subtractions, single-use products fused into multiply-adds, dead values
+//! removed) split into a parameter *prelude* and a *main* function; [`Kernel::compile`]
+//! JIT-compiles both with Cranelift. The IR prints as text, counts its operations ([`Ir::op_counts`]), has an
 //! interpreter ([`Ir::eval`]) and a C emitter ([`emit_c`]).
 //!
 //! ```
@@ -61,14 +62,32 @@
 //! three-part reduction is no longer exact; a branch skips those calls unless some lane needs
 //! them. The other functions (`tan`, inverse and other hyperbolic functions, `pow`, `atan2`) are
 //! called once per lane. Each lane equals, bit for bit, the scalar kernel compiled with
-//! [`CompileOptions::inline_math`] (the same instructions on one lane); the default scalar kernel
-//! calls the library and stays bit-identical to the interpreter.
+//! [`CompileOptions::inline_math`] (the same instructions on one lane).
+//!
+//! The scalar kernel uses the same two-lane code for *pairs* of calls
+//! ([`CompileOptions::pair_calls`], default on): lowering places independent calls of one kind
+//! (`exp`, `log`, `tanh`, `sin`, `cos`, `sincos`) next to each other, and the code generator packs
+//! the two arguments into one `f64x2` and evaluates both inline, for about the cost of one library
+//! call. The tutorial's `(M, F)` kernel has 4 `sincos`, 8 `exp`, 2 `log` and 2 `tanh`: 8 pairs and
+//! no library call left. A call left without a partner calls the library.
 //!
 //! ## Semantics
-//! Results of the default scalar kernel equal [`sinew_sym::Arena::eval_many`] bit for bit (NaN
-//! payloads aside) with one documented exception (and the inline math of the two-lane variant,
-//! above): integral *float* exponents `x^k.0` with `|k| ≤ 4` become multiplication
-//! chains (≤ 5 ulp from `powf`). `min`/`max` follow IEEE 754-2019 `minimum`/`maximum` (NaN if either
+//! Three references, from the IR up:
+//! - The IR interpreter [`Ir::eval`] and the C emitter ([`emit_c`]) compute exactly the IR's
+//!   operations, `fma` included (`f64::mul_add`, C's `fma`).
+//! - The scalar kernel compiled with `pair_calls: false` equals [`Ir::eval`] bit for bit (NaN
+//!   payloads aside); tests check this on random expressions with special values. With the
+//!   default pairing, a paired call returns the inline result (within 2 ulp of the library's),
+//!   an unpaired one the library's, each exactly (`tests/pairing.rs`).
+//! - The IR itself equals [`sinew_sym::Arena::eval_many`] bit for bit when lowered with
+//!   [`LowerOptions`] `{ factor: false, contract: false }`, with one documented exception:
+//!   integral *float* exponents `x^k.0` with `|k| ≤ 4` become multiplication chains (≤ 5 ulp from
+//!   `powf`). The default lowering reassociates products to share sub-products (`factor`) and
+//!   rounds each fused `a·b + c` once (`contract`, on when the CPU has an FMA), so its results
+//!   differ from the symbolic interpreter's in the last bits, and between machines with and
+//!   without FMA unless `contract` is set explicitly.
+//!
+//! `min`/`max` follow IEEE 754-2019 `minimum`/`maximum` (NaN if either
 //! argument is NaN, `-0 < +0`), as the symbolic core documents them.
 
 #[cfg(feature = "c-baseline")]

@@ -413,7 +413,10 @@ pub(crate) fn contract(f: &Function) -> Function {
                 // Negate a constant factor (folded) or a negation (cancelled) when there is one,
                 // so that no `fneg` is left to compute.
                 let cheap = |b: &Builder, v: Value| {
-                    matches!(b.insts()[v.index()], Inst::Const(_) | Inst::Unary(UnaryOp::Neg, _))
+                    matches!(
+                        b.insts()[v.index()],
+                        Inst::Const(_) | Inst::Unary(UnaryOp::Neg, _)
+                    )
                 };
                 if neg_product && !cheap(&b, p) && cheap(&b, q) {
                     std::mem::swap(&mut p, &mut q);
