@@ -292,15 +292,16 @@ impl CompiledModel {
         };
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        // The integrators' hot kernels pair their calls (two-lane inline math, ~10% faster per
-        // evaluation, but ~1.6× the compile time); the kernels evaluated once per step or per
-        // output sample, or only for the initial state, call the library.
+        // The kernels evaluated at every stage or output sample pair their calls (two-lane
+        // inline math, ~10% faster per evaluation, but ~1.6× the compile time); the Jacobian
+        // (once per step of the stiff methods) and the constraint kernels (initial state only)
+        // call the library.
         let hot = CompileOptions::default();
         let opts = CompileOptions {
             pair_calls: false,
             ..CompileOptions::default()
         };
-        let [mass_forcing, outputs, rhs] = [(irs_mf, &hot), (irs_out, &opts), (irs_rhs, &hot)]
+        let [mass_forcing, outputs, rhs] = [(irs_mf, &hot), (irs_out, &hot), (irs_rhs, &hot)]
             .map(|(ir, o)| Kernel::from_ir(ir, o));
         let (mass_forcing, outputs, rhs) = (mass_forcing?, outputs?, rhs?);
         let jacobian = jacobian_ir
