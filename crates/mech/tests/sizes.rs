@@ -47,3 +47,43 @@ fn arm_lever_equations_stay_small() {
     );
     assert!(row <= 295, "F[4] of arm_lever grew to {row} DAG operations");
 }
+
+/// A body at the end of three rotations (`N →y B →z C →y D`) spinning about a fixed point: with
+/// its angular velocity, partial angular velocities and inertia taken in its own frame `D`, the
+/// mass matrix entries are the moments of inertia projected on the joint axes as seen in `D`
+/// (`∂ω/∂u3 = C.y = D.y`, so `MM₃₃ = Iyy` exactly, and `∂ω/∂u2 = B.z = C.z` has the components
+/// `(−sin q3, 0, cos q3)` in `D`), not products of the rotations from `N`.
+#[test]
+fn angular_quantities_are_taken_in_the_body_frame() {
+    use sinew_mech::{Inertia, RigidBody, inertia_principal};
+    let w = World::new();
+    let a = w.arena();
+    let q = w.dynamicsymbols_vec("q1:4");
+    let u = w.dynamicsymbols_vec("u1:4");
+    let [m, ixx, iyy, izz] = w.symbols("m, Ixx, Iyy, Izz");
+    let [n, b, c, d] = w.frames("N, B, C, D");
+    b.orient_axis(n, q[0], n.y()).unwrap();
+    c.orient_axis(b, q[1], b.z()).unwrap();
+    d.orient_axis(c, q[2], c.y()).unwrap();
+    b.set_ang_vel(n, u[0] * n.y());
+    c.set_ang_vel(b, u[1] * b.z());
+    d.set_ang_vel(c, u[2] * c.y());
+    let o = w.point("O");
+    o.set_vel(n, w.zero());
+    let body = RigidBody::new(
+        "D",
+        o,
+        d,
+        m,
+        Inertia::new(inertia_principal(d, ixx, iyy, izz), o),
+    );
+    let kd: Vec<_> = (0..3).map(|i| a.sub(u[i], a.dt(q[i]))).collect();
+    let mut kane = KanesMethod::builder(n, &q, &u).kd_eqs(kd).build().unwrap();
+    kane.kanes_equations(&[body.into()], &[]).unwrap();
+    let mm = kane.mass_matrix().unwrap();
+    assert_eq!(mm[(2, 2)], iyy, "MM33 = {}", a.display(mm[(2, 2)]));
+    assert_eq!(mm[(1, 2)], a.int(0));
+    let (s3, c3) = (a.sin(q[2]), a.cos(q[2]));
+    let want = a.add(a.mul(ixx, a.powi(s3, 2)), a.mul(izz, a.powi(c3, 2)));
+    assert_eq!(mm[(1, 1)], want, "MM22 = {}", a.display(mm[(1, 1)]));
+}
