@@ -21,7 +21,7 @@ use crate::dyadic::Dyadic;
 use crate::error::{MechError, Result};
 use crate::frame::Frame;
 use crate::loads::Load;
-use crate::rotation::{dot3, mat_vec};
+use crate::rotation::dot3;
 use crate::vector::{Parts, Vector};
 use crate::world::{FrameId, World};
 
@@ -253,13 +253,14 @@ fn in_frame<'w>(v: Vector<'w>, frame: Frame<'w>) -> Result<Vector<'w>> {
 /// products are memoised by id pair. Two vectors in one and the same frame are multiplied there
 /// (so a link's `∂v·∂v` is exactly `l²`); others in the frame, among those of their parts, that is
 /// nearest to all their parts in the orientation tree (fewest rotations to apply; on ties the one
-/// farthest from the inertial frame), summed over pairs of parts rotated there. A body's angular quantities, all in its own frame,
+/// farthest from the inertial frame), their components there computed once per vector and frame. A body's angular quantities, all in its own frame,
 /// then meet there, and a point's velocity and acceleration in the frames of the links that carry
 /// it, rather than both being rotated into the inertial frame.
 struct DotMemo<'w> {
     w: &'w World,
     root: FrameId,
     ids: FxHashMap<Parts, u32>,
+    comps: FxHashMap<(u32, FrameId), [Expr; 3]>,
     dist: FxHashMap<(FrameId, FrameId), Option<usize>>,
     memo: FxHashMap<(u32, u32), Expr>,
 }
@@ -270,6 +271,7 @@ impl<'w> DotMemo<'w> {
             w: frame.w,
             root: frame.id,
             ids: FxHashMap::default(),
+            comps: FxHashMap::default(),
             dist: FxHashMap::default(),
             memo: FxHashMap::default(),
         }
@@ -306,13 +308,14 @@ impl<'w> DotMemo<'w> {
         d
     }
 
-    /// The components `c` of a part in frame `from`, rotated into frame `to`.
-    fn part_in(&self, from: FrameId, c: [Expr; 3], to: FrameId) -> Result<[Expr; 3]> {
-        if from == to {
+    /// The components of `v` in `frame`, computed once.
+    fn components(&mut self, v: &Vector<'w>, id: u32, frame: FrameId) -> Result<[Expr; 3]> {
+        if let Some(&c) = self.comps.get(&(id, frame)) {
             return Ok(c);
         }
-        let dcm = Frame::from_id(self.w, to).dcm_raw(from)?;
-        Ok(mat_vec(self.w.arena(), &dcm, &c))
+        let c = v.components_in(Frame::from_id(self.w, frame))?;
+        self.comps.insert((id, frame), c);
+        Ok(c)
     }
 
     fn dot(&mut self, x: (&Vector<'w>, u32), y: (&Vector<'w>, u32)) -> Result<Expr> {
@@ -348,19 +351,9 @@ impl<'w> DotMemo<'w> {
             }
             match best {
                 Some((_, f)) => {
-                    // Summed over pairs of parts (as `Vector::dot`), each part rotated into `f`: the
-                    // products two vectors' shared parts make come out alike across dot products
-                    // and collect in the sums of `Fr` and `Fr*`.
-                    let a = self.w.arena();
-                    let mut terms = Vec::with_capacity(xp.len() * yp.len());
-                    for &(g, c) in xp {
-                        let cg = self.part_in(g, c, f)?;
-                        for &(h, d) in yp {
-                            let dh = self.part_in(h, d, f)?;
-                            terms.push(dot3(a, &cg, &dh));
-                        }
-                    }
-                    a.sum(terms)
+                    let cx = self.components(x.0, x.1, f)?;
+                    let cy = self.components(y.0, y.1, f)?;
+                    dot3(self.w.arena(), &cx, &cy)
                 }
                 None => x.0.dot(y.0)?,
             }

@@ -37,16 +37,15 @@ fn arm_lever_ops() -> (u64, u64) {
 fn arm_lever_equations_stay_small() {
     let (total, row) = arm_lever_ops();
     println!("arm_lever: (M, F) dag ops {total}, F[4] dag ops {row}");
-    // Measured when Kane's method moved the angular quantities into each body's frame and took
-    // every other dot product in the frame nearest to all parts of its vectors (then farthest from
-    // N), summed over pairs of parts: 520 and 290 (655 and 344 before, everything rotated into N;
-    // 501 and 286 with unpaired sums, which made the muscle model's equations larger, see
-    // sinew-bio's tests/tutorial.rs). A few operations of margin for unrelated simplifier changes.
+    // Measured when Kane's method moved the angular quantities into each body's frame and chose
+    // the frame of every dot product among its vectors' frames (nearest to all parts, then farthest
+    // from N): 501 and 286 (655 and 344 before, with everything rotated into N). A few operations
+    // of margin for unrelated simplifier changes.
     assert!(
-        total <= 535,
+        total <= 515,
         "(M, F) of arm_lever grew to {total} DAG operations"
     );
-    assert!(row <= 300, "F[4] of arm_lever grew to {row} DAG operations");
+    assert!(row <= 295, "F[4] of arm_lever grew to {row} DAG operations");
 }
 
 /// A body at the end of three rotations (`N →y B →z C →y D`) spinning about a fixed point: with
