@@ -170,16 +170,15 @@ fn equations_stay_small() {
     let row = a.metrics(&[fo.as_slice()[4]]).dag_ops;
     println!("tutorial: (M, F) dag ops {total}, F[4] dag ops {row}");
     // Measured once Kane's method (sinew-mech) expressed each body's angular quantities in its own
-    // frame and chose the frame of every other dot product among its vectors' frames, vector dot
-    // products summed over pairs of parts as SymPy does, and the extensor pathway stopped taking
-    // cos/sin of asin: 822 and 618 DAG operations (1191 and 887 before, everything rotated into N).
-    // A little margin for unrelated simplifier changes.
+    // frame and chose the frame of every other dot product among its vectors' frames, and the
+    // extensor pathway stopped taking cos/sin of asin: 842 and 636 DAG operations (1191 and 887
+    // before, everything rotated into N). A little margin for unrelated simplifier changes.
     assert!(
-        total <= 840,
+        total <= 860,
         "(M, F) of the tutorial grew to {total} DAG operations"
     );
     assert!(
-        row <= 635,
+        row <= 650,
         "F[4] of the tutorial grew to {row} DAG operations"
     );
 }

@@ -167,22 +167,13 @@ impl<'w> Vector<'w> {
         Ok(Matrix::column(self.w.arena(), c.to_vec()))
     }
 
-    /// The dot product `self · other`, summed over every pair of parts as SymPy sums it
-    /// (`Σᵢⱼ cᵢ · ⁱCʲ dⱼ`), so that the cross terms of two parts come out alike and collect
-    /// (`|a + b|² = a·a + 2 a·b + b·b`).
+    /// The dot product `self · other`.
     pub fn dot(&self, other: &Vector<'w>) -> Result<Expr> {
         let a = self.w.arena();
-        let mut terms = Vec::with_capacity(self.parts.len() * other.parts.len());
+        let mut terms = Vec::with_capacity(3 * self.parts.len());
         for &(f, c) in &self.parts {
-            let frame = Frame::from_id(self.w, f);
-            for &(g, d) in &other.parts {
-                let o = if g == f {
-                    d
-                } else {
-                    mat_vec(a, &frame.dcm_raw(g)?, &d)
-                };
-                terms.push(dot3(a, &c, &o));
-            }
+            let o = other.components_in(Frame::from_id(self.w, f))?;
+            terms.push(dot3(a, &c, &o));
         }
         Ok(a.sum(terms))
     }
