@@ -252,13 +252,12 @@ fn in_frame<'w>(v: Vector<'w>, frame: Frame<'w>) -> Result<Vector<'w>> {
 /// Memoised dot products of vectors: each distinct vector (by its parts) gets an id once, and
 /// products are memoised by id pair. Two vectors in one and the same frame are multiplied there
 /// (so a link's `∂v·∂v` is exactly `l²`); others in the frame, among those of their parts, that is
-/// nearest to all their parts in the orientation tree (fewest rotations to apply; on ties the one
-/// farthest from the inertial frame), their components there computed once per vector and frame. A body's angular quantities, all in its own frame,
+/// nearest to all their parts in the orientation tree (fewest rotations to apply), their components
+/// there computed once per vector and frame. A body's angular quantities, all in its own frame,
 /// then meet there, and a point's velocity and acceleration in the frames of the links that carry
 /// it, rather than both being rotated into the inertial frame.
 struct DotMemo<'w> {
     w: &'w World,
-    root: FrameId,
     ids: FxHashMap<Parts, u32>,
     comps: FxHashMap<(u32, FrameId), [Expr; 3]>,
     dist: FxHashMap<(FrameId, FrameId), Option<usize>>,
@@ -269,7 +268,6 @@ impl<'w> DotMemo<'w> {
     fn new(frame: Frame<'w>) -> DotMemo<'w> {
         DotMemo {
             w: frame.w,
-            root: frame.id,
             ids: FxHashMap::default(),
             comps: FxHashMap::default(),
             dist: FxHashMap::default(),
@@ -331,22 +329,22 @@ impl<'w> DotMemo<'w> {
         let d = if same_frame {
             x.0.dot(y.0)?
         } else {
-            // The frame of some part farthest from the inertial frame along the orientation tree
-            // (first found on ties), among those connected to every part.
-            // The frame of some part nearest to every part (fewest rotations in all), on ties the
-            // one farthest from the inertial frame along the orientation tree (an outboard link's
-            // frame, where its body's angular quantities already are).
-            let mut best: Option<((usize, std::cmp::Reverse<usize>), FrameId)> = None;
+            // The frame of some part nearest to every part (first found on ties).
+            let mut best: Option<(usize, FrameId)> = None;
             for &(f, _) in xp.iter().chain(yp.iter()) {
-                let mut cost = Some(0);
+                let mut cost = 0;
+                let mut connected = true;
                 for &(g, _) in xp.iter().chain(yp.iter()) {
-                    cost = cost.zip(self.distance(g, f)).map(|(c, d)| c + d);
+                    match self.distance(g, f) {
+                        Some(d) => cost += d,
+                        None => {
+                            connected = false;
+                            break;
+                        }
+                    }
                 }
-                let Some(cost) = cost else { continue };
-                let depth = self.distance(f, self.root).unwrap_or(0);
-                let key = (cost, std::cmp::Reverse(depth));
-                if best.is_none_or(|(k, _)| key < k) {
-                    best = Some((key, f));
+                if connected && best.is_none_or(|(c, _)| cost < c) {
+                    best = Some((cost, f));
                 }
             }
             match best {

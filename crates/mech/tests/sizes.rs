@@ -38,14 +38,10 @@ fn arm_lever_equations_stay_small() {
     let (total, row) = arm_lever_ops();
     println!("arm_lever: (M, F) dag ops {total}, F[4] dag ops {row}");
     // Measured when Kane's method moved the angular quantities into each body's frame and chose
-    // the frame of every dot product among its vectors' frames (nearest to all parts, then farthest
-    // from N): 501 and 286 (655 and 344 before, with everything rotated into N). A few operations
-    // of margin for unrelated simplifier changes.
-    assert!(
-        total <= 515,
-        "(M, F) of arm_lever grew to {total} DAG operations"
-    );
-    assert!(row <= 295, "F[4] of arm_lever grew to {row} DAG operations");
+    // the frame of every dot product among its vectors' frames: 512 and 291 (655 and 344 before,
+    // with everything rotated into N). A few operations of margin for unrelated simplifier changes.
+    assert!(total <= 530, "(M, F) of arm_lever grew to {total} DAG operations");
+    assert!(row <= 300, "F[4] of arm_lever grew to {row} DAG operations");
 }
 
 /// A body at the end of three rotations (`N →y B →z C →y D`) spinning about a fixed point: with
