@@ -2,15 +2,11 @@
 //! `−(MM u̇ + nonMM)`, from the bodies' and loads' kinematics (SymPy's `KanesMethod._form_fr` and
 //! `_form_frstar`, before the reduction by `A_rs`).
 //!
-//! Nothing is rotated into the inertial frame wholesale. A rigid body's angular velocity, angular
-//! acceleration, partial angular velocities and inertia torque are expressed in the body's own
-//! frame, where its inertia dyadic is constant: `I·∂ω` is a 3×3 product and every angular dot
-//! product three more (SymPy's `&` lands there too). Linear quantities (velocities, accelerations,
-//! loads) keep the frames they were built in (a link's partial velocity is usually one part in
-//! that link's frame, so `∂v_j·∂v_j` is exactly `l²`), and each dot product is taken in the frame,
-//! among those of its two vectors' parts, that needs the fewest rotations. Dot products are
-//! memoised per pair of distinct vectors, and equal products recurring across bodies (a chain's
-//! `∂v/∂u_j` is the same vector for every body beyond link `j`) have their
+//! The partial velocities stay in the frames they were built in (a link's partial velocity is
+//! usually one part in that link's frame, so `∂v_j·∂v_j` is exactly `l²`), while the many-part
+//! vectors (accelerations, inertia forces and torques, loads) are expressed once in the inertial
+//! frame. Dot products are memoised per pair of distinct vectors, and equal products recurring
+//! across bodies (a chain's `∂v/∂u_j` is the same vector for every body beyond link `j`) have their
 //! coefficients summed first: `MM_jk = Σ_d (Σ m)·d`. The work and the DAG then grow as
 //! (bodies × speeds) rather than (bodies × speeds²).
 
