@@ -338,8 +338,7 @@ impl<'w> Frame<'w> {
         Ok(())
     }
 
-    /// The shortest chain of orientations from this frame to `to` (both ends included).
-    pub(crate) fn dcm_path(self, to: FrameId) -> Option<Vec<FrameId>> {
+    fn dcm_path(self, to: FrameId) -> Option<Vec<FrameId>> {
         let t = self.w.tables();
         bfs_path(self.id, to, |f| {
             t.frames[f.0 as usize].dcm.iter().map(|(g, _)| *g).collect()

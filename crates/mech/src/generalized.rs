@@ -19,7 +19,6 @@ use crate::frame::Frame;
 use crate::loads::Load;
 use crate::rotation::dot3;
 use crate::vector::{Parts, Vector};
-use crate::world::{FrameId, World};
 
 /// `Fr` (`o`), `MM` (`o × o`, row-major) and `nonMM` (`o`), unreduced.
 pub(crate) struct Unreduced {
@@ -36,8 +35,6 @@ struct BodyTerms<'w> {
     inertia_dt: Option<Dyadic<'w>>,
     vel: Vector<'w>,
     acc: Vector<'w>,
-    /// The body's own frame, where its angular quantities are expressed (rigid bodies only).
-    frame: Option<Frame<'w>>,
     omega: Option<Vector<'w>>,
     alpha: Option<Vector<'w>>,
 }
@@ -71,11 +68,7 @@ pub(crate) fn generalized_forces<'w>(
                     inertia: Some(i),
                     vel: rb.masscenter.vel(n_frame).map_err(wrap)?,
                     acc: rb.masscenter.acc(n_frame).map_err(wrap)?,
-                    frame: Some(rb.frame),
-                    omega: Some(
-                        in_frame(rb.frame.ang_vel_in(n_frame).map_err(wrap)?, rb.frame)
-                            .map_err(wrap)?,
-                    ),
+                    omega: Some(rb.frame.ang_vel_in(n_frame).map_err(wrap)?),
                     alpha: Some(rb.frame.ang_acc_in(n_frame).map_err(wrap)?),
                 }
             }
@@ -85,7 +78,6 @@ pub(crate) fn generalized_forces<'w>(
                 inertia_dt: None,
                 vel: pa.point.vel(n_frame).map_err(wrap)?,
                 acc: pa.point.acc(n_frame).map_err(wrap)?,
-                frame: None,
                 omega: None,
                 alpha: None,
             },
@@ -118,7 +110,10 @@ pub(crate) fn generalized_forces<'w>(
     let n_body_vel = vel_vecs.len();
     vel_vecs.extend(load_vel);
     let vel_vecs = subs_vectors(&vel_vecs, s1);
-    let load_vec = subs_vectors(&load_vec, s1);
+    let load_vec = subs_vectors(&load_vec, s1)
+        .into_iter()
+        .map(|v| in_frame(v, n_frame))
+        .collect::<Result<Vec<_>>>()?;
 
     // Partial velocities: one derivative walk per speed over every velocity.
     let flat: Vec<Expr> = vel_vecs.iter().flat_map(|v| v.component_exprs()).collect();
@@ -160,7 +155,7 @@ pub(crate) fn generalized_forces<'w>(
         let pv = &partials[k];
         let pv_id = dots.ids(pv);
         k += 1;
-        let acc = t.acc.subs(s2);
+        let acc = in_frame(t.acc.subs(s2), n_frame)?;
         let mdot = a.subs(a.dt(t.mass), s2);
         let force = v.scale(mdot) + acc.scale(t.mass);
         let force_id = dots.id(&force);
@@ -178,19 +173,17 @@ pub(crate) fn generalized_forces<'w>(
                 nonmm_terms[j].push(dots.dot((&force, force_id), (&pv[j], pv_id[j]))?);
             }
         }
-        if let (Some(frame), Some(_), Some(alpha), Some(inertia), Some(inertia_dt)) =
-            (t.frame, &t.omega, &t.alpha, &t.inertia, &t.inertia_dt)
+        if let (Some(_), Some(alpha), Some(inertia), Some(inertia_dt)) =
+            (&t.omega, &t.alpha, &t.inertia, &t.inertia_dt)
         {
             let w = &vel_vecs[k];
             let pw = &partials[k];
             let pw_id = dots.ids(pw);
             k += 1;
-            // ω, α, ∂ω/∂u and the torque all in the body's frame, where the inertia dyadic is
-            // constant and `I·x` is a 3×3 product.
-            let alpha = in_frame(alpha.subs(s2), frame)?;
+            let alpha = alpha.subs(s2);
             let idt = inertia_dt.dot(w)?.subs(s2);
             let iw = inertia.dot(w)?;
-            let torque = in_frame(idt + inertia.dot(&alpha)? + w.cross(&iw)?, frame)?;
+            let torque = in_frame(idt + inertia.dot(&alpha)? + w.cross(&iw)?, n_frame)?;
             let ipw: Vec<Vector<'w>> = pw
                 .iter()
                 .map(|x| {
@@ -245,28 +238,23 @@ fn in_frame<'w>(v: Vector<'w>, frame: Frame<'w>) -> Result<Vector<'w>> {
     }
 }
 
-/// Memoised dot products of vectors: each distinct vector (by its parts) gets an id once, and
-/// products are memoised by id pair. Two vectors in one and the same frame are multiplied there
-/// (so a link's `∂v·∂v` is exactly `l²`); others in the frame, among those of their parts, that is
-/// nearest to all their parts in the orientation tree (fewest rotations to apply), their components
-/// there computed once per vector and frame. A body's angular quantities, all in its own frame,
-/// then meet there, and a point's velocity and acceleration in the frames of the links that carry
-/// it, rather than both being rotated into the inertial frame.
+/// Memoised dot products of vectors: each distinct vector (by its parts) gets an id once, its
+/// components in the inertial frame are computed once, and products are memoised by id pair. Two
+/// vectors in one and the same frame are multiplied there (so a link's `∂v·∂v` is exactly `l²`);
+/// others through their inertial components (three products instead of a frame-pair DCM).
 struct DotMemo<'w> {
-    w: &'w World,
+    frame: Frame<'w>,
     ids: FxHashMap<Parts, u32>,
-    comps: FxHashMap<(u32, FrameId), [Expr; 3]>,
-    dist: FxHashMap<(FrameId, FrameId), Option<usize>>,
+    inertial: Vec<Option<Option<[Expr; 3]>>>,
     memo: FxHashMap<(u32, u32), Expr>,
 }
 
 impl<'w> DotMemo<'w> {
     fn new(frame: Frame<'w>) -> DotMemo<'w> {
         DotMemo {
-            w: frame.w,
+            frame,
             ids: FxHashMap::default(),
-            comps: FxHashMap::default(),
-            dist: FxHashMap::default(),
+            inertial: Vec::new(),
             memo: FxHashMap::default(),
         }
     }
@@ -277,6 +265,7 @@ impl<'w> DotMemo<'w> {
             None => {
                 let id = self.ids.len() as u32;
                 self.ids.insert(v.parts.clone(), id);
+                self.inertial.push(None);
                 id
             }
         }
@@ -286,38 +275,22 @@ impl<'w> DotMemo<'w> {
         vs.iter().map(|v| self.id(v)).collect()
     }
 
-    /// The number of rotations between two frames, `None` if they are not connected.
-    fn distance(&mut self, from: FrameId, to: FrameId) -> Option<usize> {
-        if from == to {
-            return Some(0);
-        }
-        let key = if from < to { (from, to) } else { (to, from) };
-        if let Some(&d) = self.dist.get(&key) {
-            return d;
-        }
-        let d = Frame::from_id(self.w, from)
-            .dcm_path(to)
-            .map(|p| p.len() - 1);
-        self.dist.insert(key, d);
-        d
-    }
-
-    /// The components of `v` in `frame`, computed once.
-    fn components(&mut self, v: &Vector<'w>, id: u32, frame: FrameId) -> Result<[Expr; 3]> {
-        if let Some(&c) = self.comps.get(&(id, frame)) {
+    /// The components in the inertial frame, `None` if some part's frame is not connected to it.
+    fn inertial(&mut self, v: &Vector<'w>, id: u32) -> Result<Option<[Expr; 3]>> {
+        if let Some(c) = self.inertial[id as usize] {
             return Ok(c);
         }
-        let c = v.components_in(Frame::from_id(self.w, frame))?;
-        self.comps.insert((id, frame), c);
+        let c = match v.components_in(self.frame) {
+            Ok(c) => Some(c),
+            Err(MechError::NoOrientationPath { .. }) => None,
+            Err(e) => return Err(e),
+        };
+        self.inertial[id as usize] = Some(c);
         Ok(c)
     }
 
     fn dot(&mut self, x: (&Vector<'w>, u32), y: (&Vector<'w>, u32)) -> Result<Expr> {
-        if let Some(&d) = self
-            .memo
-            .get(&(x.1, y.1))
-            .or_else(|| self.memo.get(&(y.1, x.1)))
-        {
+        if let Some(&d) = self.memo.get(&(x.1, y.1)) {
             return Ok(d);
         }
         let (xp, yp) = (&x.0.parts, &y.0.parts);
@@ -325,31 +298,9 @@ impl<'w> DotMemo<'w> {
         let d = if same_frame {
             x.0.dot(y.0)?
         } else {
-            // The frame of some part nearest to every part (first found on ties).
-            let mut best: Option<(usize, FrameId)> = None;
-            for &(f, _) in xp.iter().chain(yp.iter()) {
-                let mut cost = 0;
-                let mut connected = true;
-                for &(g, _) in xp.iter().chain(yp.iter()) {
-                    match self.distance(g, f) {
-                        Some(d) => cost += d,
-                        None => {
-                            connected = false;
-                            break;
-                        }
-                    }
-                }
-                if connected && best.is_none_or(|(c, _)| cost < c) {
-                    best = Some((cost, f));
-                }
-            }
-            match best {
-                Some((_, f)) => {
-                    let cx = self.components(x.0, x.1, f)?;
-                    let cy = self.components(y.0, y.1, f)?;
-                    dot3(self.w.arena(), &cx, &cy)
-                }
-                None => x.0.dot(y.0)?,
+            match (self.inertial(x.0, x.1)?, self.inertial(y.0, y.1)?) {
+                (Some(cx), Some(cy)) => dot3(self.frame.w.arena(), &cx, &cy),
+                _ => x.0.dot(y.0)?,
             }
         };
         self.memo.insert((x.1, y.1), d);
