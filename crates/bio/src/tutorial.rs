@@ -31,6 +31,16 @@ pub struct ExtensorPathway<'w> {
     insertion_distance: Expr,
     origin_angle: Expr,
     insertion_angle: Expr,
+    /// `(cos, sin)` of the origin angle, `(√(1 − x²), x)` for `x = r / origin_distance`.
+    origin_cos_sin: (Expr, Expr),
+    /// `(cos, sin)` of the insertion angle.
+    insertion_cos_sin: (Expr, Expr),
+}
+
+/// `(cos asin x, sin asin x) = (√(1 − x²), x)`, as SymPy evaluates them on construction (the
+/// tutorial writes `cos(asin(r/d))`): no trigonometric call on a constant angle.
+fn cos_sin_of_asin(a: &sinew_sym::Arena, x: Expr) -> (Expr, Expr) {
+    (a.sqrt(a.sub(a.int(1), a.powi(x, 2))), x)
 }
 
 impl<'w> ExtensorPathway<'w> {
@@ -65,6 +75,8 @@ impl<'w> ExtensorPathway<'w> {
             insertion_distance,
             origin_angle: a.asin(a.div(radius, origin_distance)),
             insertion_angle: a.asin(a.div(radius, insertion_distance)),
+            origin_cos_sin: cos_sin_of_asin(a, a.div(radius, origin_distance)),
+            insertion_cos_sin: cos_sin_of_asin(a, a.div(radius, insertion_distance)),
         })
     }
 }
@@ -79,8 +91,8 @@ impl<'w> Pathway<'w> for ExtensorPathway<'w> {
         let a = self.origin.world().arena();
         let angle = a.sum([self.origin_angle, self.coordinate, self.insertion_angle]);
         let arc = a.mul(self.radius, angle);
-        let origin_segment = a.mul(self.origin_distance, a.cos(self.origin_angle));
-        let insertion_segment = a.mul(self.insertion_distance, a.cos(self.insertion_angle));
+        let origin_segment = a.mul(self.origin_distance, self.origin_cos_sin.0);
+        let insertion_segment = a.mul(self.insertion_distance, self.insertion_cos_sin.0);
         Ok(a.sum([origin_segment, arc, insertion_segment]))
     }
 
@@ -97,8 +109,8 @@ impl<'w> Pathway<'w> for ExtensorPathway<'w> {
         let r = self.radius;
         let parent_tangency = w.point("Aw");
         let child_tangency = w.point("Bw");
-        let (co, so) = (a.cos(self.origin_angle), a.sin(self.origin_angle));
-        let (ci, si) = (a.cos(self.insertion_angle), a.sin(self.insertion_angle));
+        let (co, so) = self.origin_cos_sin;
+        let (ci, si) = self.insertion_cos_sin;
         parent_tangency.set_pos(
             self.axis_point,
             -(self.parent_axis.cross(&self.axis)? * a.mul(r, co))
