@@ -4,8 +4,12 @@
 //!
 //! The partial velocities stay in the frames they were built in (a link's partial velocity is
 //! usually one part in that link's frame, so `∂v_j·∂v_j` is exactly `l²`), while the many-part
-//! vectors (accelerations, inertia forces and torques, loads) are expressed once in the inertial
-//! frame. Dot products are memoised per pair of distinct vectors, and equal products recurring
+//! vectors (accelerations, inertia forces, loads) are expressed once in the inertial frame, where
+//! each frame's rotation is computed once (taking them in frames between the links instead needs a
+//! rotation per pair of links: measured 2.1× the 10-link chain's DAG, `tests/sizes.rs`). A rigid
+//! body's angular quantities (`ω`, `α`, `∂ω/∂u`, the inertia torque) are taken in its own frame,
+//! where the inertia dyadic is constant: the tutorial's `(M, F)` kernel has 556 operations this way
+//! instead of 597. Dot products are memoised per pair of distinct vectors, and equal products recurring
 //! across bodies (a chain's `∂v/∂u_j` is the same vector for every body beyond link `j`) have their
 //! coefficients summed first: `MM_jk = Σ_d (Σ m)·d`. The work and the DAG then grow as
 //! (bodies × speeds) rather than (bodies × speeds²).
@@ -35,6 +39,8 @@ struct BodyTerms<'w> {
     inertia_dt: Option<Dyadic<'w>>,
     vel: Vector<'w>,
     acc: Vector<'w>,
+    /// The body's own frame, where its angular quantities are expressed (rigid bodies only).
+    frame: Option<Frame<'w>>,
     omega: Option<Vector<'w>>,
     alpha: Option<Vector<'w>>,
 }
@@ -68,7 +74,11 @@ pub(crate) fn generalized_forces<'w>(
                     inertia: Some(i),
                     vel: rb.masscenter.vel(n_frame).map_err(wrap)?,
                     acc: rb.masscenter.acc(n_frame).map_err(wrap)?,
-                    omega: Some(rb.frame.ang_vel_in(n_frame).map_err(wrap)?),
+                    frame: Some(rb.frame),
+                    omega: Some(
+                        in_frame(rb.frame.ang_vel_in(n_frame).map_err(wrap)?, rb.frame)
+                            .map_err(wrap)?,
+                    ),
                     alpha: Some(rb.frame.ang_acc_in(n_frame).map_err(wrap)?),
                 }
             }
@@ -78,6 +88,7 @@ pub(crate) fn generalized_forces<'w>(
                 inertia_dt: None,
                 vel: pa.point.vel(n_frame).map_err(wrap)?,
                 acc: pa.point.acc(n_frame).map_err(wrap)?,
+                frame: None,
                 omega: None,
                 alpha: None,
             },
@@ -173,17 +184,19 @@ pub(crate) fn generalized_forces<'w>(
                 nonmm_terms[j].push(dots.dot((&force, force_id), (&pv[j], pv_id[j]))?);
             }
         }
-        if let (Some(_), Some(alpha), Some(inertia), Some(inertia_dt)) =
-            (&t.omega, &t.alpha, &t.inertia, &t.inertia_dt)
+        if let (Some(frame), Some(_), Some(alpha), Some(inertia), Some(inertia_dt)) =
+            (t.frame, &t.omega, &t.alpha, &t.inertia, &t.inertia_dt)
         {
             let w = &vel_vecs[k];
             let pw = &partials[k];
             let pw_id = dots.ids(pw);
             k += 1;
-            let alpha = alpha.subs(s2);
+            // ω, α, ∂ω/∂u and the torque in the body's own frame, where the inertia dyadic is
+            // constant and `I·x` is a 3×3 product (the dot products with ∂ω/∂u stay there).
+            let alpha = in_frame(alpha.subs(s2), frame)?;
             let idt = inertia_dt.dot(w)?.subs(s2);
             let iw = inertia.dot(w)?;
-            let torque = in_frame(idt + inertia.dot(&alpha)? + w.cross(&iw)?, n_frame)?;
+            let torque = in_frame(idt + inertia.dot(&alpha)? + w.cross(&iw)?, frame)?;
             let ipw: Vec<Vector<'w>> = pw
                 .iter()
                 .map(|x| {
