@@ -155,3 +155,29 @@ fn forcing_mass_matrix_and_activation_match_sympy() {
         }
     }
 }
+
+/// The size of the tutorial's equations: `mass_matrix_full` and `forcing_full` as one DAG.
+#[test]
+fn equations_stay_small() {
+    let w = World::new();
+    let m = arm_model(&w).unwrap();
+    let a = w.arena();
+    let mm = m.kane.mass_matrix_full().unwrap();
+    let fo = m.kane.forcing_full().unwrap();
+    let mut all = mm.as_slice().to_vec();
+    all.extend_from_slice(fo.as_slice());
+    let total = a.metrics(&all).dag_ops;
+    let row = a.metrics(&[fo.as_slice()[4]]).dag_ops;
+    println!("tutorial: (M, F) dag ops {total}, F[4] dag ops {row}");
+    // Measured once Kane's method (sinew-mech) took each body's angular quantities in its own
+    // frame and the extensor pathway stopped taking cos/sin of asin: 1,076 and 868 DAG operations
+    // (1,191 and 887 before). A little margin for unrelated simplifier changes.
+    assert!(
+        total <= 1_100,
+        "(M, F) of the tutorial grew to {total} DAG operations"
+    );
+    assert!(
+        row <= 880,
+        "F[4] of the tutorial grew to {row} DAG operations"
+    );
+}
