@@ -170,14 +170,15 @@ fn equations_stay_small() {
     let row = a.metrics(&[fo.as_slice()[4]]).dag_ops;
     println!("tutorial: (M, F) dag ops {total}, F[4] dag ops {row}");
     // Measured once Kane's method (sinew-mech) took each body's angular quantities in its own
-    // frame and the extensor pathway stopped taking cos/sin of asin: 1,076 and 868 DAG operations
-    // (1,191 and 887 before). A little margin for unrelated simplifier changes.
+    // frame and the other dot products in a nearby frame, and the extensor pathway stopped taking
+    // cos/sin of asin: 876 and 670 DAG operations (1,191 and 887 before this session). A little
+    // margin for unrelated simplifier changes.
     assert!(
-        total <= 1_100,
+        total <= 900,
         "(M, F) of the tutorial grew to {total} DAG operations"
     );
     assert!(
-        row <= 880,
+        row <= 690,
         "F[4] of the tutorial grew to {row} DAG operations"
     );
 }

@@ -338,7 +338,8 @@ impl<'w> Frame<'w> {
         Ok(())
     }
 
-    fn dcm_path(self, to: FrameId) -> Option<Vec<FrameId>> {
+    /// The shortest chain of orientations from this frame to `to` (both ends included).
+    pub(crate) fn dcm_path(self, to: FrameId) -> Option<Vec<FrameId>> {
         let t = self.w.tables();
         bfs_path(self.id, to, |f| {
             t.frames[f.0 as usize].dcm.iter().map(|(g, _)| *g).collect()

@@ -3,13 +3,12 @@
 //! `_form_frstar`, before the reduction by `A_rs`).
 //!
 //! The partial velocities stay in the frames they were built in (a link's partial velocity is
-//! usually one part in that link's frame, so `∂v_j·∂v_j` is exactly `l²`), while the many-part
-//! vectors (accelerations, inertia forces, loads) are expressed once in the inertial frame, where
-//! each frame's rotation is computed once (taking them in frames between the links instead needs a
-//! rotation per pair of links: measured 2.1× the 10-link chain's DAG, `tests/sizes.rs`). A rigid
-//! body's angular quantities (`ω`, `α`, `∂ω/∂u`, the inertia torque) are taken in its own frame,
-//! where the inertia dyadic is constant: the tutorial's `(M, F)` kernel has 556 operations this way
-//! instead of 597. Dot products are memoised per pair of distinct vectors, and equal products recurring
+//! usually one part in that link's frame, so `∂v_j·∂v_j` is exactly `l²`), accelerations and loads
+//! in theirs. A rigid body's angular quantities (`ω`, `α`, `∂ω/∂u`, the inertia torque) are taken
+//! in its own frame, where the inertia dyadic is constant. Each other dot product is taken in the
+//! frame, among those of its vectors' parts, that needs the fewest rotations (ties: the one
+//! farthest from the inertial frame), unless that is more than [`MAX_DOT_ROTATIONS`]: then in the
+//! inertial frame, where each frame's rotation is built once (a chain). Dot products are memoised per pair of distinct vectors, and equal products recurring
 //! across bodies (a chain's `∂v/∂u_j` is the same vector for every body beyond link `j`) have their
 //! coefficients summed first: `MM_jk = Σ_d (Σ m)·d`. The work and the DAG then grow as
 //! (bodies × speeds) rather than (bodies × speeds²).
@@ -23,6 +22,7 @@ use crate::frame::Frame;
 use crate::loads::Load;
 use crate::rotation::dot3;
 use crate::vector::{Parts, Vector};
+use crate::world::{FrameId, World};
 
 /// `Fr` (`o`), `MM` (`o × o`, row-major) and `nonMM` (`o`), unreduced.
 pub(crate) struct Unreduced {
@@ -121,10 +121,7 @@ pub(crate) fn generalized_forces<'w>(
     let n_body_vel = vel_vecs.len();
     vel_vecs.extend(load_vel);
     let vel_vecs = subs_vectors(&vel_vecs, s1);
-    let load_vec = subs_vectors(&load_vec, s1)
-        .into_iter()
-        .map(|v| in_frame(v, n_frame))
-        .collect::<Result<Vec<_>>>()?;
+    let load_vec = subs_vectors(&load_vec, s1);
 
     // Partial velocities: one derivative walk per speed over every velocity.
     let flat: Vec<Expr> = vel_vecs.iter().flat_map(|v| v.component_exprs()).collect();
@@ -166,7 +163,7 @@ pub(crate) fn generalized_forces<'w>(
         let pv = &partials[k];
         let pv_id = dots.ids(pv);
         k += 1;
-        let acc = in_frame(t.acc.subs(s2), n_frame)?;
+        let acc = t.acc.subs(s2);
         let mdot = a.subs(a.dt(t.mass), s2);
         let force = v.scale(mdot) + acc.scale(t.mass);
         let force_id = dots.id(&force);
@@ -191,8 +188,8 @@ pub(crate) fn generalized_forces<'w>(
             let pw = &partials[k];
             let pw_id = dots.ids(pw);
             k += 1;
-            // ω, α, ∂ω/∂u and the torque in the body's own frame, where the inertia dyadic is
-            // constant and `I·x` is a 3×3 product (the dot products with ∂ω/∂u stay there).
+            // ω, α, ∂ω/∂u and the torque all in the body's frame, where the inertia dyadic is
+            // constant and `I·x` is a 3×3 product.
             let alpha = in_frame(alpha.subs(s2), frame)?;
             let idt = inertia_dt.dot(w)?.subs(s2);
             let iw = inertia.dot(w)?;
@@ -251,23 +248,36 @@ fn in_frame<'w>(v: Vector<'w>, frame: Frame<'w>) -> Result<Vector<'w>> {
     }
 }
 
-/// Memoised dot products of vectors: each distinct vector (by its parts) gets an id once, its
-/// components in the inertial frame are computed once, and products are memoised by id pair. Two
-/// vectors in one and the same frame are multiplied there (so a link's `∂v·∂v` is exactly `l²`);
-/// others through their inertial components (three products instead of a frame-pair DCM).
+/// The most rotations (summed over the parts of both vectors) a dot product is taken with in a
+/// frame among its parts' frames; beyond, it is taken in the inertial frame. Measured: 2 gives the
+/// tutorial's `(M, F)` kernel 505 operations (556 with every such product in the inertial frame)
+/// and keeps the 25-link chain at 4,911 IR operations (4,818 all inertial; 11,421 without a cut).
+const MAX_DOT_ROTATIONS: usize = 2;
+
+/// Memoised dot products of vectors: each distinct vector (by its parts) gets an id once, and
+/// products are memoised by id pair. Two vectors in one and the same frame are multiplied there
+/// (so a link's `∂v·∂v` is exactly `l²`); others in the frame, among those of their parts, that is
+/// nearest to all their parts in the orientation tree (fewest rotations to apply; on ties the one
+/// farthest from the inertial frame), their components there computed once per vector and frame. A body's angular quantities, all in its own frame,
+/// then meet there, and a point's velocity and acceleration in the frames of the links that carry
+/// it, rather than both being rotated into the inertial frame.
 struct DotMemo<'w> {
-    frame: Frame<'w>,
+    w: &'w World,
+    root: FrameId,
     ids: FxHashMap<Parts, u32>,
-    inertial: Vec<Option<Option<[Expr; 3]>>>,
+    comps: FxHashMap<(u32, FrameId), [Expr; 3]>,
+    dist: FxHashMap<(FrameId, FrameId), Option<usize>>,
     memo: FxHashMap<(u32, u32), Expr>,
 }
 
 impl<'w> DotMemo<'w> {
     fn new(frame: Frame<'w>) -> DotMemo<'w> {
         DotMemo {
-            frame,
+            w: frame.w,
+            root: frame.id,
             ids: FxHashMap::default(),
-            inertial: Vec::new(),
+            comps: FxHashMap::default(),
+            dist: FxHashMap::default(),
             memo: FxHashMap::default(),
         }
     }
@@ -278,7 +288,6 @@ impl<'w> DotMemo<'w> {
             None => {
                 let id = self.ids.len() as u32;
                 self.ids.insert(v.parts.clone(), id);
-                self.inertial.push(None);
                 id
             }
         }
@@ -288,22 +297,38 @@ impl<'w> DotMemo<'w> {
         vs.iter().map(|v| self.id(v)).collect()
     }
 
-    /// The components in the inertial frame, `None` if some part's frame is not connected to it.
-    fn inertial(&mut self, v: &Vector<'w>, id: u32) -> Result<Option<[Expr; 3]>> {
-        if let Some(c) = self.inertial[id as usize] {
+    /// The number of rotations between two frames, `None` if they are not connected.
+    fn distance(&mut self, from: FrameId, to: FrameId) -> Option<usize> {
+        if from == to {
+            return Some(0);
+        }
+        let key = if from < to { (from, to) } else { (to, from) };
+        if let Some(&d) = self.dist.get(&key) {
+            return d;
+        }
+        let d = Frame::from_id(self.w, from)
+            .dcm_path(to)
+            .map(|p| p.len() - 1);
+        self.dist.insert(key, d);
+        d
+    }
+
+    /// The components of `v` in `frame`, computed once.
+    fn components(&mut self, v: &Vector<'w>, id: u32, frame: FrameId) -> Result<[Expr; 3]> {
+        if let Some(&c) = self.comps.get(&(id, frame)) {
             return Ok(c);
         }
-        let c = match v.components_in(self.frame) {
-            Ok(c) => Some(c),
-            Err(MechError::NoOrientationPath { .. }) => None,
-            Err(e) => return Err(e),
-        };
-        self.inertial[id as usize] = Some(c);
+        let c = v.components_in(Frame::from_id(self.w, frame))?;
+        self.comps.insert((id, frame), c);
         Ok(c)
     }
 
     fn dot(&mut self, x: (&Vector<'w>, u32), y: (&Vector<'w>, u32)) -> Result<Expr> {
-        if let Some(&d) = self.memo.get(&(x.1, y.1)) {
+        if let Some(&d) = self
+            .memo
+            .get(&(x.1, y.1))
+            .or_else(|| self.memo.get(&(y.1, x.1)))
+        {
             return Ok(d);
         }
         let (xp, yp) = (&x.0.parts, &y.0.parts);
@@ -311,9 +336,41 @@ impl<'w> DotMemo<'w> {
         let d = if same_frame {
             x.0.dot(y.0)?
         } else {
-            match (self.inertial(x.0, x.1)?, self.inertial(y.0, y.1)?) {
-                (Some(cx), Some(cy)) => dot3(self.frame.w.arena(), &cx, &cy),
-                _ => x.0.dot(y.0)?,
+            // The frame of some part farthest from the inertial frame along the orientation tree
+            // (first found on ties), among those connected to every part.
+            // The frame of some part nearest to every part (fewest rotations in all), on ties the
+            // one farthest from the inertial frame along the orientation tree (an outboard link's
+            // frame, where its body's angular quantities already are).
+            let mut best: Option<((usize, std::cmp::Reverse<usize>), FrameId)> = None;
+            for &(f, _) in xp.iter().chain(yp.iter()) {
+                let mut cost = Some(0);
+                for &(g, _) in xp.iter().chain(yp.iter()) {
+                    cost = cost.zip(self.distance(g, f)).map(|(c, d)| c + d);
+                }
+                let Some(cost) = cost else { continue };
+                let depth = self.distance(f, self.root).unwrap_or(0);
+                let key = (cost, std::cmp::Reverse(depth));
+                if best.is_none_or(|(k, _)| key < k) {
+                    best = Some((key, f));
+                }
+            }
+            // Far-flung parts (a chain point's velocity has a part in every link above it) go to
+            // the inertial frame, where each frame's rotation is built once for all vectors:
+            // rotating them into a link frame needs a rotation per pair of links (the 25-link
+            // chain's DAG grew from 2,655 to 9,851 nodes without this cut).
+            let best = match best {
+                Some(((c, _), _)) if c > MAX_DOT_ROTATIONS => {
+                    Some(((0, std::cmp::Reverse(0)), self.root))
+                }
+                b => b,
+            };
+            match best {
+                Some((_, f)) => {
+                    let cx = self.components(x.0, x.1, f)?;
+                    let cy = self.components(y.0, y.1, f)?;
+                    dot3(self.w.arena(), &cx, &cy)
+                }
+                None => x.0.dot(y.0)?,
             }
         };
         self.memo.insert((x.1, y.1), d);

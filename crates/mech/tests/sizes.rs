@@ -37,21 +37,22 @@ fn arm_lever_ops() -> (u64, u64) {
 fn arm_lever_equations_stay_small() {
     let (total, row) = arm_lever_ops();
     println!("arm_lever: (M, F) dag ops {total}, F[4] dag ops {row}");
-    // Measured when Kane's method moved the angular quantities into each body's frame: 538 and
-    // 320 (655 and 344 before, with everything rotated into N). A few operations of margin for
-    // unrelated simplifier changes.
+    // Measured when Kane's method moved the angular quantities into each body's frame and took
+    // the other dot products in a frame among their parts' (at most 2 rotations): 490 and 276 (655
+    // and 344 with everything rotated into N; 538 and 320 with only the angular quantities moved).
+    // A few operations of margin for unrelated simplifier changes.
     assert!(
-        total <= 545,
+        total <= 500,
         "(M, F) of arm_lever grew to {total} DAG operations"
     );
-    assert!(row <= 325, "F[4] of arm_lever grew to {row} DAG operations");
+    assert!(row <= 285, "F[4] of arm_lever grew to {row} DAG operations");
 }
 
-/// A chain keeps its linear terms in the inertial frame, where each link's rotation is computed
-/// once: taking the dot products of a chain point's velocity (parts in every link frame above it)
-/// in a frame among its parts instead needs a rotation between each pair of links, and doubled the
-/// 10-link DAG (a rejected variant: 2,957 operations here; the 25-link chain's 2,655 DAG nodes
-/// became 9,851).
+/// A chain keeps its far-flung dot products in the inertial frame, where each link's rotation is
+/// computed once: taking the dot products of a chain point's velocity (parts in every link frame
+/// above it) in a frame among its parts instead needs a rotation between each pair of links, and
+/// doubled the 10-link DAG (without the `MAX_DOT_ROTATIONS` cut: 2,957 operations here; the 25-link
+/// chain's 2,655 DAG nodes became 9,851).
 #[test]
 fn chain_equations_stay_linear_in_links() {
     let w = World::new();
@@ -61,10 +62,10 @@ fn chain_equations_stay_linear_in_links() {
     all.extend_from_slice(m.kane.forcing_full().unwrap().as_slice());
     let ops = a.metrics(&all).dag_ops;
     println!("10-link chain: (M, F) dag ops {ops}");
-    // 1,417 measured with the angular quantities in the body frames and the rest in N; a few
+    // 1,575 measured with the cut at 2 rotations (1,417 with every such product in N); a few
     // operations of margin for unrelated simplifier changes.
     assert!(
-        ops <= 1_450,
+        ops <= 1_600,
         "(M, F) of the 10-link chain grew to {ops} DAG operations"
     );
 }
