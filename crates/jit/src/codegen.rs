@@ -38,7 +38,7 @@ pub(crate) enum Lanes {
 }
 
 /// How one machine function is generated: lane count, and whether `exp`, `log`, `sin`, `cos`,
-/// `sincos` and `tanh` are emitted inline ([`crate::vmath`]) rather than called.
+/// `sincos`, `tanh` and `asinh` are emitted inline ([`crate::vmath`]) rather than called.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Mode {
     pub(crate) lanes: Lanes,
@@ -54,7 +54,7 @@ pub(crate) struct Mode {
 pub(crate) fn has_inline(f: MathFn) -> bool {
     matches!(
         f,
-        MathFn::Exp | MathFn::Log | MathFn::Sin | MathFn::Cos | MathFn::Tanh
+        MathFn::Exp | MathFn::Log | MathFn::Sin | MathFn::Cos | MathFn::Tanh | MathFn::Asinh
     )
 }
 
@@ -264,13 +264,14 @@ impl<'b> Emitter<'_, 'b, '_> {
         }
     }
 
-    /// An inline `exp`, `log`, `tanh`, `sin` or `cos` (the last two with the library fallback for
+    /// An inline `exp`, `log`, `tanh`, `asinh`, `sin` or `cos` (the last two with the library fallback for
     /// huge arguments).
     fn inline_call(&mut self, g: MathFn, x: CValue) -> Result<CValue> {
         Ok(match g {
             MathFn::Exp => self.vm().exp(x),
             MathFn::Log => self.vm().log(x),
             MathFn::Tanh => self.vm().tanh(x),
+            MathFn::Asinh => self.vm().asinh(x),
             MathFn::Sin | MathFn::Cos => {
                 let (s, c, big) = self.vm().sincos(x);
                 let v = if g == MathFn::Sin { s } else { c };

@@ -223,7 +223,7 @@ impl Function {
     }
 
     /// How the scalar kernel (with [`CompileOptions::pair_calls`](crate::CompileOptions)) evaluates
-    /// this function's `exp`, `log`, `tanh`, `sin`, `cos` and `sincos` calls: `(paired, single)`,
+    /// this function's `exp`, `log`, `tanh`, `asinh`, `sin`, `cos` and `sincos` calls: `(paired, single)`,
     /// the number of calls evaluated two at a time inline and the number left to the library.
     /// Ignores chunk boundaries (a pair never straddles one).
     pub fn paired_calls(&self) -> (usize, usize) {

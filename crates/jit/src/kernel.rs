@@ -48,7 +48,7 @@ pub struct CompileOptions {
     /// Functions longer than this many IR instructions are split into chunks of this size
     /// (default 4096), bounding register-allocation time for huge kernels.
     pub chunk: usize,
-    /// Emit `exp`, `log`, `sin`, `cos`, `sincos` and `tanh` inline in the *scalar* variant too, as
+    /// Emit `exp`, `log`, `sin`, `cos`, `sincos`, `tanh` and `asinh` inline in the *scalar* variant too, as
     /// the two-lane variant always does (default false). Inline results are within 2 ulp of Rust's
     /// `f64` functions (see the crate docs), not bit-identical to the interpreter. Default off
     /// because it does not pay for one lane: on the tutorial-mix bench kernel the scalar inline
@@ -56,7 +56,7 @@ pub struct CompileOptions {
     /// `examples/x2_ratio.rs`) and compiles ~3× slower; [`pair_calls`](Self::pair_calls) is
     /// what pays (two calls for the price of one).
     pub inline_math: bool,
-    /// Evaluate pairs of independent `exp`, `log`, `tanh`, `sin`, `cos` or `sincos` calls of the
+    /// Evaluate pairs of independent `exp`, `log`, `tanh`, `asinh`, `sin`, `cos` or `sincos` calls of the
     /// scalar variant as one two-lane inline evaluation each (default true; no effect with
     /// [`inline_math`](Self::inline_math)). Paired results are within 2 ulp of Rust's `f64`
     /// functions, as inline ones are; with this off the scalar variant is bit-identical to

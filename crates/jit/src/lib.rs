@@ -51,22 +51,23 @@
 //!
 //! ## The two-lane variant and inline math
 //! [`EvaluatorX2`] / [`Kernel::eval_x2`] run `f64x2` code: every arithmetic operation, `sqrt`,
-//! comparison and select works on both lanes at once. `exp`, `log`, `sin`, `cos`, `sincos` and
-//! `tanh` are emitted *inline* as `f64x2` Cranelift code (no call, so no spill of the live vector
-//! registers, all caller-saved in System V): fdlibm's `exp`, `log`, Cody–Waite reduction by `π/2`
-//! with the `sin`/`cos` kernels, and Cephes' `tanh`, with `fma` in the polynomials when the ISA has
-//! it. Accuracy: **within 2 ulp** of Rust's `f64` functions (maximum over 10^6 arguments per
-//! function measured in `tests/vmath.rs`); NaN, ±∞, ±0, overflow to `∞`, underflow to `0` and
+//! comparison and select works on both lanes at once. `exp`, `log`, `sin`, `cos`, `sincos`,
+//! `tanh` and `asinh` are emitted *inline* as `f64x2` Cranelift code (no call, so no spill of the
+//! live vector registers, all caller-saved in System V): fdlibm's `exp`, `log`, Cody–Waite
+//! reduction by `π/2` with the `sin`/`cos` kernels, Cephes' `tanh`, and [`sinew_sym::asinh`]'s
+//! formula on the inline `log` with the `log1p` correction, with `fma` in the polynomials when the
+//! ISA has it. Accuracy: **within 2 ulp** of Rust's `f64` functions (of [`sinew_sym::asinh`] for
+//! `asinh`; maximum over 10^6 arguments per function measured in `tests/vmath.rs`); NaN, ±∞, ±0, overflow to `∞`, underflow to `0` and
 //! subnormal results, `ln 0 = -∞` and `ln(x < 0) = NaN` as the library gives them. `sin`/`cos`
 //! fall back to the library function, per lane, for `|x| > 10^6` (and `±∞`), beyond which the
 //! three-part reduction is no longer exact; a branch skips those calls unless some lane needs
-//! them. The other functions (`tan`, inverse and other hyperbolic functions, `pow`, `atan2`) are
+//! them. The other functions (`tan`, the other inverse and hyperbolic functions, `pow`, `atan2`) are
 //! called once per lane. Each lane equals, bit for bit, the scalar kernel compiled with
 //! [`CompileOptions::inline_math`] (the same instructions on one lane).
 //!
 //! The scalar kernel uses the same two-lane code for *pairs* of calls
 //! ([`CompileOptions::pair_calls`], default on): lowering places independent calls of one kind
-//! (`exp`, `log`, `tanh`, `sin`, `cos`, `sincos`) next to each other, and the code generator packs
+//! (`exp`, `log`, `tanh`, `asinh`, `sin`, `cos`, `sincos`) next to each other, and the code generator packs
 //! the two arguments into one `f64x2` and evaluates both inline, for about the cost of one library
 //! call. The tutorial's `(M, F)` kernel has 4 `sincos`, 8 `exp`, 2 `log` and 2 `tanh`: 8 pairs and
 //! no library call left. A call left without a partner calls the library.

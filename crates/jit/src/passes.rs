@@ -273,7 +273,8 @@ pub(crate) fn schedule(f: &Function) -> Function {
 }
 
 /// The kind of a call the scalar code generator evaluates two at a time (one `f64x2` inline
-/// evaluation, [`crate::vmath`]), or `None`. Kinds: `exp`, `log`, `tanh`, `sin`, `cos`, `sincos`.
+/// evaluation, [`crate::vmath`]), or `None`. Kinds: `exp`, `log`, `tanh`, `sin`, `cos`, `sincos`,
+/// `asinh`.
 pub(crate) fn pair_key(inst: &Inst) -> Option<u8> {
     match *inst {
         Inst::Call(MathFn::Exp, _) => Some(0),
@@ -282,6 +283,7 @@ pub(crate) fn pair_key(inst: &Inst) -> Option<u8> {
         Inst::Call(MathFn::Sin, _) => Some(3),
         Inst::Call(MathFn::Cos, _) => Some(4),
         Inst::SinCos(_) => Some(5),
+        Inst::Call(MathFn::Asinh, _) => Some(6),
         _ => None,
     }
 }

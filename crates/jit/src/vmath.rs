@@ -1,4 +1,4 @@
-//! Inline `exp`, `log`, `sin`/`cos`/`sincos` and `tanh`, emitted as Cranelift IR for either one
+//! Inline `exp`, `log`, `sin`/`cos`/`sincos`, `tanh` and `asinh`, emitted as Cranelift IR for either one
 //! lane (`f64`) or two (`f64x2`), so the two-lane kernels need no call (and no spill of every live
 //! xmm register around it: all of them are caller-saved in System V).
 //!
@@ -402,6 +402,39 @@ impl Vm<'_, '_> {
         let y = self.sel_rare(inf_in, x, y);
         let nan_in = self.b.ins().fcmp(FloatCC::Unordered, x, x);
         self.sel_rare(nan_in, x, y)
+    }
+
+    /// `asinh x`, as [`sinew_sym::asinh`] computes it: `ln(1 + t)` with `t = |x| + x²/(1 + √(1 + x²))`,
+    /// the `ln(1 + t)` as `ln u + (t − (u − 1))/u` with `u = fl(1 + t)` (the correction restores
+    /// what rounding `1 + t` lost, as fdlibm's `log1p` does), and `ln|x| + ln 2` beyond `|x| > 2^28`
+    /// (where `√(1 + x²) = |x|` in doubles); the sign of `x` copied onto the result, so
+    /// `asinh(±0) = ±0`, `asinh(±∞) = ±∞`, NaN → NaN.
+    pub(crate) fn asinh(&mut self, x: V) -> V {
+        const BIG: f64 = 268_435_456.0; // 2^28
+        let ax = self.b.ins().fabs(x);
+        let big = self.cmpc(FloatCC::GreaterThan, ax, BIG);
+        let x2 = self.mul(ax, ax);
+        let r = self.addc(x2, 1.0);
+        let r = self.b.ins().sqrt(r);
+        let d = self.addc(r, 1.0);
+        let q = self.div(x2, d);
+        let t = self.add(ax, q);
+        let u = self.addc(t, 1.0);
+        let um1 = self.addc(u, -1.0);
+        let lost = self.sub(t, um1);
+        let c = self.div(lost, u);
+        let ln2 = self.c(std::f64::consts::LN_2);
+        // Beyond 2^28 the small-argument terms may be ∞ or NaN; only the selected ones are used.
+        let arg = self.sel(big, ax, u);
+        let corr = self.sel(big, ln2, c);
+        let l = self.log(arg);
+        let y = self.add(l, corr);
+        // copysign(y, x): y ≥ 0.
+        let yb = self.bits(y);
+        let xb = self.bits(x);
+        let sign = self.band(xb, 1 << 63);
+        let yb = self.b.ins().bor(yb, sign);
+        self.float(yb)
     }
 
     /// `(sin x, cos x, big)` (fdlibm `e_rem_pio2.c` medium case, `k_sin.c`, `k_cos.c`).

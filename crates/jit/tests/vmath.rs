@@ -76,6 +76,7 @@ impl Harness {
             Which::F(Func::Sin) => (|x| vec![x.sin()], "sin"),
             Which::F(Func::Cos) => (|x| vec![x.cos()], "cos"),
             Which::F(Func::Tanh) => (|x| vec![x.tanh()], "tanh"),
+            Which::F(Func::Asinh) => (|x| vec![sinew_sym::asinh(x)], "asinh"),
             Which::SinCos => (|x| vec![x.sin(), x.cos()], "sincos"),
             Which::F(f) => panic!("{f:?} has no inline version"),
         };
@@ -296,6 +297,25 @@ fn tanh_within_bound() {
     h.sweep(n, || rng.uniform(-0.7, 0.7)); // both sides of the 0.625 switch
     h.sweep(n, || rng.uniform(-25.0, 25.0)); // up to saturation
     h.sweep(n, || rng.uniform(-1e-5, 1e-5));
+    h.sweep(n, || random_bits(&mut rng));
+    h.report();
+}
+
+/// Against [`sinew_sym::asinh`] (itself within 2 ulp of `f64::asinh`, `crates/sym/tests/asinh.rs`):
+/// both compute `ln(1 + t)` from the same `t`, the library with `ln_1p`, the inline code with `ln`
+/// and the `log1p` correction, so 2 ulp apart at most.
+#[test]
+fn asinh_within_bound() {
+    let mut h = Harness::new(Which::F(Func::Asinh));
+    check_specials(&mut h);
+    let mut rng = Rng(7);
+    let n = SAMPLES / 4;
+    h.sweep(n, || rng.uniform(-2.0, 2.0));
+    h.sweep(n, || rng.uniform(-1e-6, 1e-6)); // where ln(1 + t) needs the correction
+    h.sweep(n, || {
+        let e = rng.uniform(-40.0, 40.0);
+        rng.uniform(-1.0, 1.0) * 2f64.powf(e) // every binade around the 2^28 switch and below
+    });
     h.sweep(n, || random_bits(&mut rng));
     h.report();
 }
