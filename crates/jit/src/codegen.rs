@@ -46,7 +46,7 @@ pub(crate) struct Mode {
     /// The ISA has a fused multiply-add (used in the inline polynomials).
     pub(crate) fma: bool,
     /// Scalar code without inline math: evaluate two adjacent calls of the same kind
-    /// ([`pair_key`]) as one two-lane inline evaluation.
+    /// ([`pair_key`](crate::passes::pair_key)) as one two-lane inline evaluation.
     pub(crate) pair_calls: bool,
 }
 
@@ -319,9 +319,9 @@ impl<'b> Emitter<'_, 'b, '_> {
         Ok(params)
     }
 
-    /// One two-lane inline evaluation of the scalar calls `first` (argument `a`) and `second`
-    /// (argument `b`), both of kind `inst` ([`pair_key`]): the results per lane, `[sin, cos]` for
-    /// a `sincos`. The lanes are independent, so each result is what the two-lane kernel computes
+    /// One two-lane inline evaluation of two scalar calls of the kind of `inst`
+    /// ([`pair_key`](crate::passes::pair_key)), with arguments `a` and `b`: the results as
+    /// `(for a, for b)`, one pair per result (`[sin, cos]` for a `sincos`). The lanes are independent, so each result is what the two-lane kernel computes
     /// for that argument.
     fn paired(&mut self, inst: Inst, a: CValue, b: CValue) -> Result<Vec<(CValue, CValue)>> {
         let x = self.b.ins().scalar_to_vector(types::F64X2, a);
