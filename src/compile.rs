@@ -267,11 +267,11 @@ impl CompiledModel {
         } else {
             None
         };
-        let (irs_mf, irs_out, irs_rhs) = (
+        let irs = [
             Ir::lower(a, &mf)?,
             Ir::lower(a, &outs)?,
             Ir::lower(a, &rhs)?,
-        );
+        ];
         let constraint_irs = match levels(model).and_then(|ls| {
             ls.iter()
                 .map(|l| {
@@ -297,15 +297,14 @@ impl CompiledModel {
         // (once per step of the stiff methods) and the constraint kernels (initial state only)
         // call the library.
         let hot = CompileOptions::default();
-        let opts = CompileOptions {
+        let unpaired = CompileOptions {
             pair_calls: false,
             ..CompileOptions::default()
         };
-        let [mass_forcing, outputs, rhs] = [(irs_mf, &hot), (irs_out, &hot), (irs_rhs, &hot)]
-            .map(|(ir, o)| Kernel::from_ir(ir, o));
+        let [mass_forcing, outputs, rhs] = irs.map(|ir| Kernel::from_ir(ir, &hot));
         let (mass_forcing, outputs, rhs) = (mass_forcing?, outputs?, rhs?);
         let jacobian = jacobian_ir
-            .map(|ir| Kernel::from_ir(ir, &opts))
+            .map(|ir| Kernel::from_ir(ir, &unpaired))
             .transpose()?;
         let constraints = match constraint_irs {
             Ok(irs) => Ok(irs
@@ -314,7 +313,7 @@ impl CompiledModel {
                     Ok(ConstraintKernel {
                         what,
                         dependent,
-                        kernel: Kernel::from_ir(ir, &opts)?,
+                        kernel: Kernel::from_ir(ir, &unpaired)?,
                     })
                 })
                 .collect::<Result<Vec<_>, Error>>()?),

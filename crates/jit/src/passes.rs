@@ -263,9 +263,15 @@ pub(crate) fn schedule(f: &Function) -> Function {
         .filter(|&i| in_cone[i])
         .chain(order.iter().copied().filter(|&i| !in_cone[i]))
         .collect();
+    reordered(f, &order)
+}
+
+/// `f` with its instructions in `order` (a topological permutation of all of them; `cos.of` right
+/// after its `sincos`), renumbered.
+fn reordered(f: &Function, order: &[usize]) -> Function {
     let mut b = Builder::new();
-    let mut map: Vec<Option<Value>> = vec![None; n];
-    for &i in &order {
+    let mut map: Vec<Option<Value>> = vec![None; f.insts.len()];
+    for &i in order {
         let new = f.insts[i].map_args(|a| map[a.index()].expect("scheduled before use"));
         map[i] = Some(b.push_unique(new));
     }
@@ -293,15 +299,20 @@ pub(crate) fn pair_key(inst: &Inst) -> Option<u8> {
 /// `end`, whose argument is not `i`'s result.
 pub(crate) fn partner(f: &Function, i: usize, end: usize) -> Option<usize> {
     let key = pair_key(&f.insts[i])?;
-    let g = i + if matches!(f.insts[i], Inst::SinCos(_)) {
-        2
-    } else {
-        1
-    };
+    let g = i + group_len(&f.insts[i]);
     let second = f.insts.get(g).filter(|_| g < end)?;
     let mut arg = None;
     second.for_each_arg(|a| arg = Some(a));
     (pair_key(second) == Some(key) && arg?.index() < i).then_some(g)
+}
+
+/// Instructions a call occupies: two for a `sincos` (its `cos.of` follows), else one.
+fn group_len(inst: &Inst) -> usize {
+    if matches!(inst, Inst::SinCos(_)) {
+        2
+    } else {
+        1
+    }
 }
 
 /// How far ahead (in instructions) [`pair_calls`] looks for a partner.
@@ -320,13 +331,7 @@ pub(crate) fn pair_calls(f: &Function) -> Function {
     // `mark[v] == s` when `v` depends on the call tried with stamp `s` (every call is tried as the
     // first of a pair at most once, so stamps are unique).
     let mut mark = vec![0usize; n];
-    let len = |i: usize| {
-        if matches!(f.insts[i], Inst::SinCos(_)) {
-            2
-        } else {
-            1
-        }
-    };
+    let len = |i: usize| group_len(&f.insts[i]);
     let mut p = 0;
     while p < n {
         let i = order[p];
@@ -374,13 +379,7 @@ pub(crate) fn pair_calls(f: &Function) -> Function {
         paired[i] = true;
         paired[c] = true;
     }
-    let mut b = Builder::new();
-    let mut map: Vec<Option<Value>> = vec![None; n];
-    for &i in &order {
-        let new = f.insts[i].map_args(|a| map[a.index()].expect("paired order is topological"));
-        map[i] = Some(b.push_unique(new));
-    }
-    finish(f, b, |v| map[v.index()].expect("scheduled"))
+    reordered(f, &order)
 }
 
 /// Fuses every product used only by one sum or difference into it, as one fused multiply-add
