@@ -355,7 +355,14 @@ impl Stepper for Bdf {
                 self.change_d((t_end - t) / self.h_abs);
                 self.h_abs = t_end - t;
             }
-            let h = t_new - t;
+            // The differences assume steps of exactly `h_abs`, so the
+            // corrector uses that step, not the rounded `t_new - t` (SciPy's
+            // choice): at t = 0.8, h = 1e-10 the two differ by 1e-6
+            // relative, an error of 1e-6 in every step's increment that no
+            // step reduction removes, which collapsed VDPOL's steps at its
+            // jumps from rtol 1e-11 on. The time labels keep their
+            // rounding (eps |t|), as in CVODE.
+            let h = self.h_abs;
             for i in 0..n {
                 let mut yp = 0.0;
                 let mut ps = 0.0;

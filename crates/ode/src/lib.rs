@@ -87,11 +87,11 @@
 //! interpretation, also for RADAU5); [`ToleranceMode::Hairer`] additionally
 //! applies Hairer's RADAU5 transformation `rtol' = 0.1 rtol^(2/3)`; the
 //! default [`ToleranceMode::Calibrated`] scales each implicit method's pair
-//! by a fixed measured factor ([`ToleranceMode::factor`]: RADAU5 0.3,
-//! Rodas5P 1e-3, BDF 1e-2 with its internal rtol not taken below 1e-10,
-//! [`ToleranceMode::factor_at`]) so that at equal `rtol` RADAU5 and
-//! Rodas5P score at least the digits of SciPy's Radau on the Test Set
-//! problems below, and BDF at least the digits its `rtol` promises.
+//! by a measured factor ([`ToleranceMode::factor_at`]: RADAU5 0.3,
+//! Rodas5P 1e-3, BDF `0.1 sqrt(rtol)`, i.e. `rtol' = 0.1 rtol^1.5`, with
+//! its internal rtol not taken below 1e-13) so that at equal `rtol` all
+//! three score at least the digits of SciPy's Radau on the Test Set
+//! problems below.
 //!
 //! **RADAU5** follows Hairer's Fortran closely: simplified Newton on the
 //! system transformed by `T^-1 A^-1 T = diag(γ, [[α, -β], [β, α]])` with one
@@ -123,7 +123,9 @@
 //! **BDF** is SciPy's `BDF` (NDF variant of Shampine & Reichelt, orders
 //! 1–5, quasi-constant step with rescaled backward differences, order
 //! change after `k + 1` equal steps, 4 simplified Newton iterations, the
-//! Jacobian refreshed only on Newton failure). The error scale of an
+//! Jacobian refreshed only on Newton failure), except that it corrects
+//! with the nominal step its differences assume, not the rounded
+//! `t_new - t` (see the work-precision notes below). The error scale of an
 //! algebraic component (a zero column of a constant `M`) is floored at
 //! `100 eps max|y|`, its round-off when the constraint cancels larger
 //! terms (ROBER's `y3 = 1 - y1 - y2`), so a smaller `atol` cannot collapse
@@ -158,74 +160,79 @@
 //! run with `atol = ratio * rtol`, ratio 1e-4 (HIRES), 1 (VDPOL), 1e-10
 //! (ROBER), exact Jacobians, the default [`ToleranceMode::Calibrated`].
 //! Measured in one session, side by side, on the project's 2-core Xeon VM
-//! shared with other engineers' builds (`uptime` load average 4.85 at the
-//! start of the Rust run, 4.76 at its end and 5.12 at the end of the SciPy
-//! run), 2026-12-13: times by `cargo bench -p sinew-ode --bench
-//! work_precision` (criterion, median of 10 samples), immediately followed
-//! by SciPy 1.17.1 figures from `python3 crates/ode/benches/scipy_reference.py`
-//! (best of 3, exact Jacobians, same tolerances). The last column is SciPy
-//! Radau's time divided by ours (the target is at least 20). Under this
-//! shared load single timings vary by 10–20% between runs.
+//! (`uptime` load average 1.9 at the start of the Rust run, 2.4 at the end
+//! of the SciPy run; another engineer's build ran alongside), 2026-12-13:
+//! times by `cargo bench -p sinew-ode --bench work_precision` (criterion,
+//! median of 10 samples), immediately followed by SciPy 1.17.1 figures
+//! from `python3 crates/ode/benches/scipy_reference.py` (best of 3, exact
+//! Jacobians, same tolerances). The last column is SciPy Radau's time
+//! divided by ours (the target is at least 20). Under this shared load
+//! single timings vary by 10–20% between runs.
 //!
 //! | problem | method | rtol | scd | steps | nfev | njev | nlu | time | SciPy Radau time / time |
 //! |---|---|---|---|---|---|---|---|---|---|
-//! | HIRES | Radau5 | 1e-6 | 7.59 | 259 | 2268 | 145 | 354 | 733 µs | 100 |
-//! | HIRES | Radau5 | 1e-8 | 9.92 | 820 | 6519 | 323 | 804 | 1.83 ms | 114 |
-//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 1.9 ms | 39 |
-//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 7.19 ms | 29 |
-//! | HIRES | Bdf | 1e-6 | 7.32 | 663 | 1962 | 32 | 166 | 587 µs | 125 |
-//! | HIRES | Bdf | 1e-8 | 8.67 | 1356 | 4152 | 48 | 303 | 1.48 ms | 140 |
-//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 73 ms | |
-//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 208 ms | |
-//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 58 ms | |
-//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 124 ms | |
-//! | ROBER | Radau5 | 1e-6 | 9.88 | 691 | 5184 | 410 | 870 | 588 µs | 278 |
-//! | ROBER | Radau5 | 1e-8 | 11.90 | 2194 | 16461 | 651 | 1438 | 1.73 ms | 278 |
-//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 868 µs | 189 |
-//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.87 ms | 168 |
-//! | ROBER | Bdf | 1e-6 | 6.90 | 1737 | 5370 | 25 | 370 | 982 µs | 167 |
-//! | ROBER | Bdf | 1e-8 | 8.46 | 3532 | 11345 | 34 | 678 | 1.92 ms | 250 |
-//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 164 ms | |
-//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 481 ms | |
-//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 177 ms | |
-//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 306 ms | |
-//! | VDPOL | Radau5 | 1e-6 | 9.10 | 1164 | 9123 | 476 | 1858 | 919 µs | 281 |
-//! | VDPOL | Radau5 | 1e-8 | 11.51 | 3731 | 28578 | 806 | 5556 | 2.7 ms | 302 |
-//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 2.43 ms | 106 |
-//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 9.06 ms | 90 |
-//! | VDPOL | Bdf | 1e-6 | 7.15 | 2684 | 8355 | 87 | 576 | 1.53 ms | 169 |
-//! | VDPOL | Bdf | 1e-8 | 8.79 | 5835 | 18077 | 104 | 1151 | 2.86 ms | 285 |
-//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 258 ms | |
-//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 816 ms | |
-//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 276 ms | |
-//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 617 ms | |
+//! | HIRES | Radau5 | 1e-6 | 7.59 | 259 | 2268 | 145 | 354 | 651 µs | 103 |
+//! | HIRES | Radau5 | 1e-8 | 9.92 | 820 | 6519 | 323 | 804 | 1.66 ms | 159 |
+//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 2.25 ms | 30 |
+//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 8.65 ms | 31 |
+//! | HIRES | Bdf | 1e-6 | 8.67 | 1356 | 4152 | 48 | 280 | 1.45 ms | 46 |
+//! | HIRES | Bdf | 1e-8 | 11.23 | 3999 | 9345 | 7 | 679 | 3.38 ms | 79 |
+//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 66.8 ms | |
+//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 265.3 ms | |
+//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 61.5 ms | |
+//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 91.4 ms | |
+//! | ROBER | Radau5 | 1e-6 | 9.88 | 691 | 5184 | 410 | 870 | 626 µs | 308 |
+//! | ROBER | Radau5 | 1e-8 | 11.90 | 2194 | 16461 | 651 | 1438 | 1.5 ms | 334 |
+//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 807 µs | 239 |
+//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.75 ms | 182 |
+//! | ROBER | Bdf | 1e-6 | 8.46 | 3532 | 11345 | 34 | 629 | 1.73 ms | 111 |
+//! | ROBER | Bdf | 1e-8 | 10.88 | 10026 | 24274 | 11 | 1688 | 4.35 ms | 115 |
+//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 192.7 ms | |
+//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 500.3 ms | |
+//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 139.5 ms | |
+//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 232.1 ms | |
+//! | VDPOL | Radau5 | 1e-6 | 9.10 | 1164 | 9123 | 476 | 1858 | 679 µs | 280 |
+//! | VDPOL | Radau5 | 1e-8 | 11.51 | 3731 | 28578 | 806 | 5556 | 2.08 ms | 264 |
+//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 1.86 ms | 102 |
+//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 6.95 ms | 79 |
+//! | VDPOL | Bdf | 1e-6 | 8.84 | 5876 | 18632 | 104 | 1100 | 2.32 ms | 82 |
+//! | VDPOL | Bdf | 1e-8 | 11.47 | 17192 | 38425 | 17 | 2898 | 5.31 ms | 104 |
+//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 190.0 ms | |
+//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 550.7 ms | |
+//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 152.0 ms | |
+//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 427.5 ms | |
 //!
 //! Against the target (at equal rtol at least SciPy Radau's digits
-//! in at most 1/20 of its time): **RADAU5** meets it in all six cases
-//! (0.4–2.2 digits above SciPy, 100–302x faster). **Rodas5P** now meets it
-//! in all six as well: digits everywhere (its factor `1e-3` is set by
-//! VDPOL, where it leads by 0.3–0.7 digit; elsewhere 1.1–3 digits above
-//! SciPy) and time (90–189x on ROBER and VDPOL, **39x and 29x on HIRES**,
-//! 16x and 11x in the previous table, measured under load 5.7, before the
-//! small LU was specialised by dimension and the stage loops and dense
-//! output reworked: the same 1503 and 5304 steps at about half the cost
-//! each, 1.9x faster by min-of-10 timings in one quiet run). **BDF does not meet the digit
-//! target** except on HIRES at 1e-6 (7.32 against 7.16); elsewhere it is
-//! 0.6–2.2 digits short, though in 125–285x less time. With its
-//! calibrated factor `1e-2` it delivers the digits its tolerance promises
-//! (it had about one digit fewer, exactly as SciPy's BDF, which it
-//! follows step for step with [`ToleranceMode::Local`]); a multistep
-//! method without local extrapolation gains only about 0.8 digit per
-//! decade of tolerance, and from an internal rtol of `1e-11` on its step
-//! collapses at VDPOL's jumps (so does SciPy's BDF, at the same
-//! t = 1.6143), while VDPOL at 1e-8 would need about `1e-13`. A sweep of
-//! internal tolerances (`ToleranceMode::Local`, rtol times 1, 1e-1, 1e-2,
-//! 1e-3, 1e-4, 1e-5 at rtol 1e-4, 1e-6, 1e-8) scored at rtol 1e-8: HIRES
-//! 7.32, 7.89, 8.67, 9.65, 10.49, 11.27; ROBER 6.90, 7.69, 8.46, 9.26,
-//! 10.00, 10.86; VDPOL 7.15, 7.83, 8.79, then `StepSizeTooSmall`. SciPy's
-//! times are dominated by Python overhead per evaluation. For our models
-//! (stiff, 10–200 states, exact Jacobians from the JIT) RADAU5 serves
-//! best: fewest steps per digit, with Jacobian and LU reuse.
+//! in at most 1/20 of its time) all three stiff methods now hold in all six
+//! cases. **RADAU5**: 0.4–2.5 digits above SciPy, 103–334x faster.
+//! **Rodas5P**: its factor `1e-3` is set by VDPOL, where it leads by
+//! 0.3–0.7 digit (elsewhere 1.1–3 digits above SciPy); 79–239x faster on
+//! ROBER and VDPOL, 30x and 31x on HIRES, where it takes 1503 and 5304
+//! steps with a Jacobian and an LU each. **BDF**: 0.3–1.9 digits above
+//! SciPy Radau, 46–115x faster, with the calibrated `rtol' = 0.1 rtol^1.5`
+//! ([`ToleranceMode::factor_at`]).
+//!
+//! BDF had been 0.6–2.2 digits short, for a reason that is a property of
+//! SciPy's code, not of the method: SciPy's `BDF` takes the step it
+//! corrects with as `t_new - t`, while its differences assume the nominal
+//! step `h`. At VDPOL's jumps (t = 0.807, steps near 1e-10) the two differ
+//! by about 1e-6 relative, an error of that size in every step's increment
+//! that no step reduction removes, and from an internal rtol of `1e-11` on
+//! the step collapsed there (SciPy's BDF collapses at the same place).
+//! Correcting with the nominal step, as CVODE does, removed it: with
+//! [`ToleranceMode::Local`] BDF now completes HIRES, ROBER and VDPOL down
+//! to rtol `1e-14`. Scored at rtol `1e-8` ... `1e-14` (one decade apart;
+//! `cargo run --release -p sinew-ode --example tolerance_scan`):
+//! HIRES 7.32, 7.89, 8.67, 9.69, 10.49, 11.41, 12.02; ROBER 6.90, 7.69,
+//! 8.46, 9.26, 10.00, 10.88, 11.62; VDPOL 7.14, 7.81, 8.84, 9.64, 10.60,
+//! 11.45, 12.24 (before the correction VDPOL failed from `1e-11` on). A
+//! multistep method without local extrapolation gains about 0.8 digit per
+//! decade of its tolerance and SciPy's Radau about 1.2 per decade, hence
+//! the power law rather than a fixed factor. SciPy's times are dominated
+//! by Python overhead per evaluation. For our models (stiff, 10–200
+//! states, exact Jacobians from the JIT) RADAU5 serves best: fewest steps
+//! per digit, with Jacobian and LU reuse; BDF needs the fewest Jacobians
+//! (7–104 here) and LUs per step, which pays when they are expensive.
 //!
 //! With [`ToleranceMode::Hairer`] RADAU5 reproduces Hairer's code (fewer
 //! digits at tight rtol: HIRES 7.52 at 1e-8); with [`ToleranceMode::Local`]

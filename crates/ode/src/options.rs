@@ -38,19 +38,18 @@ impl Method {
 /// advances, and the errors of its many short steps accumulate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ToleranceMode {
-    /// Default. The implicit methods scale both tolerances by a fixed,
-    /// measured factor per method (see [`ToleranceMode::factor`]) so that
-    /// at equal `rtol` RADAU5 and Rodas5P deliver at least the significant
-    /// digits of SciPy's `Radau` on the Test Set problems HIRES, ROBER and
-    /// VDPOL (the crate's work-precision table), and BDF about the digits
-    /// its `rtol` promises (its internal `rtol` is not pushed below
-    /// `1e-10`, see [`ToleranceMode::factor_at`]). The explicit methods use
-    /// the tolerances as given (factor 1).
+    /// Default. The implicit methods scale both tolerances by a measured
+    /// factor per method (see [`ToleranceMode::factor_at`]) so that at
+    /// equal `rtol` they deliver at least the significant digits of SciPy's
+    /// `Radau` on the Test Set problems HIRES, ROBER and VDPOL (the crate's
+    /// work-precision table): RADAU5 and Rodas5P by a fixed factor, BDF by
+    /// `rtol' = 0.1 rtol^1.5` down to `1e-13`. The explicit methods use the
+    /// tolerances as given (factor 1).
     #[default]
     Calibrated,
     /// The tolerances are the local error target of every method, as given
     /// (SciPy's interpretation; [`Method::Bdf`] then follows SciPy's `BDF`
-    /// step for step).
+    /// step for step, up to the rounding of its step, see the crate docs).
     Local,
     /// As [`ToleranceMode::Local`], except that RADAU5 applies Hairer's
     /// transformation `rtol' = 0.1 rtol^(2/3)`, `atol' = rtol' atol / rtol`
@@ -72,20 +71,13 @@ impl ToleranceMode {
     /// RADAU5 `0.3` (as given it falls 0.05 digit short of SciPy on VDPOL
     /// at `1e-8`; `0.5` leads by only 0.02 on HIRES at `1e-6`), Rodas5P
     /// `1e-3` (VDPOL needs it; HIRES and ROBER alone would need `1e-1`).
-    /// BDF cannot reach SciPy Radau's digits at any factor that keeps it
-    /// robust (it gains only about 0.8 digit per decade of tolerance, and
-    /// on VDPOL its step collapses at the jumps from an internal rtol of
-    /// `1e-11` on, as SciPy's BDF does): it gets `1e-2`, the smallest
-    /// power of ten at which it completes every Test Set case at rtol
-    /// `1e-8` (`1e-3` fails on VDPOL), which lifts it from about
-    /// `-log10(rtol) - 1` to about `-log10(rtol)` digits at 2-2.4x the
-    /// work. [`ToleranceMode::factor_at`] stops it at an internal rtol of
-    /// `1e-10`, so that tighter user tolerances keep their old range.
+    /// BDF's factor depends on the tolerance, so this returns its value at
+    /// `rtol = 1e-6` (`1e-4`); see [`ToleranceMode::factor_at`].
     pub fn factor(self, method: Method) -> f64 {
         match (self, method) {
             (ToleranceMode::Calibrated, Method::Radau5) => RADAU5_FACTOR,
             (ToleranceMode::Calibrated, Method::Rodas5P) => RODAS5P_FACTOR,
-            (ToleranceMode::Calibrated, Method::Bdf) => BDF_FACTOR,
+            (ToleranceMode::Calibrated, Method::Bdf) => bdf_factor(1e-6),
             _ => 1.0,
         }
     }
@@ -94,28 +86,47 @@ impl ToleranceMode {
 impl ToleranceMode {
     /// The factor actually applied to `method`'s tolerances when the
     /// smallest positive component of the user's `rtol` is `rtol_min`:
-    /// [`ToleranceMode::factor`], except that BDF's calibrated factor never
-    /// takes its internal rtol below `1e-10` (nor raises it above the
-    /// user's): BDF's step collapses on stiff jumps from about `1e-11` on.
+    /// [`ToleranceMode::factor`] for every method but BDF. Calibrated BDF
+    /// runs at the internal `rtol' = 0.1 rtol^1.5` (factor
+    /// `0.1 sqrt(rtol)`), floored at `1e-13` and never looser than the
+    /// user's. A multistep method without local extrapolation gains only
+    /// about 0.8 digit per decade of its own tolerance, while SciPy's Radau
+    /// gains about 1.2 per decade of `rtol`, so no fixed factor serves both
+    /// `1e-6` and `1e-8`. The power law gives BDF SciPy Radau's digits on
+    /// HIRES, ROBER and VDPOL at both, with a lead of at least 0.3 digit
+    /// (measured in the crate docs); it needs internal rtols of `1e-10` at
+    /// `1e-6` (ROBER: `1e-9` falls 0.01 digit short) and `1e-13` at `1e-8`
+    /// (ROBER and VDPOL: `1e-12` falls 0.2 and 0.4 short).
     pub fn factor_at(self, method: Method, rtol_min: f64) -> f64 {
-        let f = self.factor(method);
-        if self == ToleranceMode::Calibrated && method == Method::Bdf && rtol_min.is_finite() {
-            f.max((BDF_RTOL_FLOOR / rtol_min).min(1.0))
+        if self == ToleranceMode::Calibrated && method == Method::Bdf {
+            bdf_factor(rtol_min)
         } else {
-            f
+            self.factor(method)
         }
     }
 }
 
-/// Smallest internal rtol to which BDF's calibrated factor takes the user's.
-const BDF_RTOL_FLOOR: f64 = 1e-10;
+/// Calibrated BDF's factor at the user's smallest rtol `rtol_min`
+/// (see [`ToleranceMode::factor_at`]).
+fn bdf_factor(rtol_min: f64) -> f64 {
+    if !(rtol_min.is_finite() && rtol_min > 0.0) {
+        return 1.0;
+    }
+    let f = BDF_FACTOR_SCALE * rtol_min.sqrt();
+    f.max(BDF_RTOL_FLOOR / rtol_min).min(1.0)
+}
+
+/// Smallest internal rtol to which BDF's calibrated factor takes the user's:
+/// BDF completes the Test Set problems down to `1e-14` (VDPOL 12.2 digits),
+/// with rejected steps multiplying below `1e-13`.
+const BDF_RTOL_FLOOR: f64 = 1e-13;
+/// `a` of BDF's calibrated `rtol' = a rtol^1.5`.
+const BDF_FACTOR_SCALE: f64 = 0.1;
 
 /// Calibrated tolerance factor of RADAU5 (see [`ToleranceMode::factor`]).
 const RADAU5_FACTOR: f64 = 0.3;
 /// Calibrated tolerance factor of Rodas5P (see [`ToleranceMode::factor`]).
 const RODAS5P_FACTOR: f64 = 1e-3;
-/// Calibrated tolerance factor of BDF (see [`ToleranceMode::factor`]).
-const BDF_FACTOR: f64 = 1e-2;
 
 /// A tolerance, either one value for all components or one per component.
 #[derive(Debug, Clone, PartialEq)]
@@ -373,16 +384,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bdf_factor_stops_at_the_rtol_floor() {
+    fn bdf_factor_follows_the_power_law_down_to_the_floor() {
         let c = ToleranceMode::Calibrated;
-        // Factors are powers of ten or exact quotients: compare to 1e-12 relative.
+        // Factors are 0.1 sqrt(rtol) or exact quotients: compare to 1e-12 relative.
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
-        assert!(close(c.factor_at(Method::Bdf, 1e-6), 1e-2));
-        assert!(close(c.factor_at(Method::Bdf, 1e-8), 1e-2));
-        // Internal rtol 1e-10, not 1e-11.
-        assert!(close(c.factor_at(Method::Bdf, 1e-9), 1e-1));
-        // Below the floor the user's tolerance is used as given.
-        assert!(close(c.factor_at(Method::Bdf, 1e-12), 1.0));
+        // rtol' = 0.1 rtol^1.5: 1e-4 -> 1e-7, 1e-6 -> 1e-10, 1e-8 -> 1e-13.
+        assert!(close(c.factor_at(Method::Bdf, 1e-4), 1e-3));
+        assert!(close(c.factor_at(Method::Bdf, 1e-6), 1e-4));
+        assert!(close(c.factor_at(Method::Bdf, 1e-8), 1e-5));
+        assert!(close(c.factor(Method::Bdf), 1e-4));
+        // Internal rtol 1e-13, not 3e-15.
+        assert!(close(c.factor_at(Method::Bdf, 1e-9), 1e-4));
+        // Below the floor the user's tolerance is used as given, and the
+        // factor never loosens it.
+        assert!(close(c.factor_at(Method::Bdf, 1e-14), 1.0));
+        assert!(close(c.factor_at(Method::Bdf, 1e3), 1.0));
+        assert!(close(c.factor_at(Method::Bdf, f64::INFINITY), 1.0));
         assert!(close(c.factor_at(Method::Rodas5P, 1e-12), 1e-3));
         assert!(close(
             ToleranceMode::Local.factor_at(Method::Bdf, 1e-6),

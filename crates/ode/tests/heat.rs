@@ -59,8 +59,8 @@ fn heat(n: usize) {
         let mut o = Options::new(m).rtol(rtol).atol(1e-9);
         if m == Method::Bdf {
             // The step bound below checks stiffness handling at this rtol;
-            // BDF's calibrated factor (1e-2) tightens it to 1e-8, where
-            // accuracy, not stability, sets the steps (199 measured).
+            // BDF's calibrated tolerance (0.1 rtol^1.5) tightens it to
+            // 1e-10, where accuracy, not stability, sets the steps.
             o = o.tolerance_mode(ToleranceMode::Local);
         }
         let sol = solver.solve(&mut Heat { n }, 0.0, t1, &u0, &o).unwrap();

@@ -70,12 +70,10 @@ fn check(method: Method, case: &Case, margins: [f64; 3]) {
 // with the default `ToleranceMode::Calibrated`:
 //   Radau5  HIRES 5.37 7.59 9.92 | VDPOL 6.68 9.10 11.51 | ROBER 6.93 9.88 11.90
 //   Rodas5P HIRES 7.70 10.11 11.80 | VDPOL 7.27 9.25 11.18 | ROBER 7.50 9.38 11.33
-//   Bdf     HIRES 5.08 7.32 8.67 | VDPOL 5.00 7.15 8.79 | ROBER 5.25 6.90 8.46
-// All three now exceed the promise everywhere (margins 0; they were 1.0,
-// 0.6 and up to 1.6 before the tolerances were calibrated). BDF's lead is
-// the smallest (0.46 digit, ROBER at 1e-8): its factor 1e-2 is the
-// tightest it survives on VDPOL at rtol 1e-8, and it still falls short of
-// SciPy's Radau (see `ToleranceMode::factor` and the crate docs).
+//   Bdf     HIRES 5.99 8.67 11.23 | VDPOL 5.95 8.84 11.47 | ROBER 6.05 8.46 10.88
+// All three exceed the promise everywhere (margins 0; they were 1.0, 0.6
+// and up to 1.6 before the tolerances were calibrated). BDF's lead is the
+// smallest (1.95 digits, VDPOL at 1e-4).
 
 #[test]
 fn radau5_test_set() {
@@ -103,7 +101,7 @@ fn bdf_test_set() {
 const SCIPY_RADAU_SCD: &str = include_str!("data/scipy_radau_scd.csv");
 
 #[test]
-fn radau5_and_rodas5p_reach_scipy_radau_digits() {
+fn implicit_methods_reach_scipy_radau_digits() {
     let mut rows = 0;
     for line in SCIPY_RADAU_SCD.lines() {
         if line.starts_with('#') || line.starts_with("problem") || line.is_empty() {
@@ -118,15 +116,16 @@ fn radau5_and_rodas5p_reach_scipy_radau_digits() {
         let rtol: f64 = f[1].parse().unwrap();
         let scipy: f64 = f[2].parse().unwrap();
         rows += 1;
-        for method in [Method::Radau5, Method::Rodas5P] {
+        for method in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
             let (d, _) = run(case, method, rtol);
             println!(
                 "{} {method:?} rtol {rtol:e}: scd {d:.2} vs SciPy Radau {scipy:.2}",
                 case.name
             );
-            // No slack: the calibration (`ToleranceMode::factor`) leaves a
-            // measured lead of at least 0.2 digit (Rodas5P, VDPOL, 1e-8),
-            // room for floating-point differences between platforms.
+            // No slack: the calibration (`ToleranceMode::factor_at`) leaves
+            // a measured lead of at least 0.2 digit (Rodas5P, VDPOL, 1e-8;
+            // BDF's smallest is 0.32, VDPOL at 1e-6), room for
+            // floating-point differences between platforms.
             assert!(
                 d >= scipy,
                 "{} {method:?} rtol {rtol}: scd {d} < SciPy Radau {scipy}",
@@ -135,4 +134,25 @@ fn radau5_and_rodas5p_reach_scipy_radau_digits() {
         }
     }
     assert_eq!(rows, 6, "three problems at rtol 1e-6 and 1e-8");
+}
+
+/// BDF at tight local tolerances through VDPOL's jumps. Correcting with
+/// the rounded step `t_new - t` (SciPy's `BDF`) instead of the nominal step
+/// the differences assume put a relative error of about 1e-6 into every
+/// step's increment at t = 0.807 (steps near 1e-10), and the step
+/// collapsed there (`StepSizeTooSmall`) from rtol 1e-11 on.
+#[test]
+fn bdf_passes_vdpol_jumps_at_tight_local_tolerances() {
+    for (rtol, promised) in [(1e-11, 9.64), (1e-12, 10.60)] {
+        let o = Options::new(Method::Bdf)
+            .rtol(rtol)
+            .atol(rtol)
+            .tolerance_mode(sinew_ode::ToleranceMode::Local);
+        let sol = solve(&mut Vdpol, 0.0, 2.0, &VDPOL_Y0, &o)
+            .unwrap_or_else(|e| panic!("rtol {rtol}: {e}"));
+        let d = scd(sol.last_state().unwrap(), &VDPOL_REF, 1.0);
+        println!("vdpol Bdf local rtol {rtol:e}: scd {d:.2} {:?}", sol.stats);
+        // Measured scd minus 0.5 digit of slack for platform differences.
+        assert!(d >= promised - 0.5, "rtol {rtol}: scd {d}");
+    }
 }

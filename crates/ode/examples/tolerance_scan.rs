@@ -1,0 +1,94 @@
+//! Digits and work of one stiff method on the Test Set problems HIRES,
+//! ROBER and VDPOL over a range of tolerances, as in the crate docs'
+//! work–precision notes.
+//!
+//! `cargo run --release -p sinew-ode --example tolerance_scan -- [bdf|radau5|rodas5p] [local|calibrated]`
+//!
+//! `local` scans rtol 1e-8 … 1e-14 with [`ToleranceMode::Local`] (the
+//! method's own error target); `calibrated` scans the user tolerances 1e-4,
+//! 1e-6, 1e-8 with the default mode. `atol = ratio * rtol` per problem.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::*;
+use sinew_ode::{Method, Options, Solver, System, ToleranceMode};
+
+/// One Test Set problem: name, end time, initial state, reference end
+/// state, atol/rtol ratio and the system.
+struct Problem {
+    name: &'static str,
+    t1: f64,
+    y0: &'static [f64],
+    reference: &'static [f64],
+    ratio: f64,
+    system: fn() -> Box<dyn System>,
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let method = match args.get(1).map(String::as_str) {
+        Some("radau5") => Method::Radau5,
+        Some("rodas5p") => Method::Rodas5P,
+        _ => Method::Bdf,
+    };
+    let mode = match args.get(2).map(String::as_str) {
+        Some("calibrated") => ToleranceMode::Calibrated,
+        _ => ToleranceMode::Local,
+    };
+    let problems = [
+        Problem {
+            name: "hires",
+            t1: HIRES_T1,
+            y0: &HIRES_Y0,
+            reference: &HIRES_REF,
+            ratio: 1e-4,
+            system: || Box::new(Hires),
+        },
+        Problem {
+            name: "rober",
+            t1: ROBER_T1,
+            y0: &[1.0, 0.0, 0.0],
+            reference: &ROBER_REF,
+            ratio: 1e-10,
+            system: || Box::new(Rober),
+        },
+        Problem {
+            name: "vdpol",
+            t1: 2.0,
+            y0: &VDPOL_Y0,
+            reference: &VDPOL_REF,
+            ratio: 1.0,
+            system: || Box::new(Vdpol),
+        },
+    ];
+    let rtols: Vec<f64> = match mode {
+        ToleranceMode::Local => (8..=14).map(|k| 10f64.powi(-k)).collect(),
+        _ => vec![1e-4, 1e-6, 1e-8],
+    };
+    for p in &problems {
+        for &rtol in &rtols {
+            let o = Options::new(method)
+                .rtol(rtol)
+                .atol(rtol * p.ratio)
+                .t_eval(vec![p.t1])
+                .tolerance_mode(mode);
+            let mut solver = Solver::new(p.y0.len());
+            let mut sys = (p.system)();
+            let start = std::time::Instant::now();
+            let result = solver.solve(&mut *sys, 0.0, p.t1, p.y0, &o);
+            let elapsed = start.elapsed();
+            match result {
+                Ok(sol) => {
+                    let d = scd(sol.last_state().unwrap(), p.reference, p.ratio);
+                    let s = sol.stats;
+                    println!(
+                        "{} {method:?} rtol={rtol:e} scd={d:.2} steps={} rejected={} nfev={} njev={} nlu={} {elapsed:?}",
+                        p.name, s.naccept, s.nreject, s.nfev, s.njev, s.nlu
+                    );
+                }
+                Err(e) => println!("{} {method:?} rtol={rtol:e} failed: {e}", p.name),
+            }
+        }
+    }
+}
