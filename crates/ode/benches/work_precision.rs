@@ -12,47 +12,9 @@ mod common;
 
 use common::*;
 use criterion::{Criterion, criterion_group, criterion_main};
-use sinew_ode::{Method, Options, Solution, Solver, System};
+use sinew_ode::{Method, Options, Solution, Solver};
 use std::hint::black_box;
 use std::time::Duration;
-
-struct Problem {
-    name: &'static str,
-    t1: f64,
-    y0: &'static [f64],
-    reference: &'static [f64],
-    ratio: f64,
-    make: fn() -> Box<dyn System>,
-}
-
-fn problems() -> [Problem; 3] {
-    [
-        Problem {
-            name: "hires",
-            t1: HIRES_T1,
-            y0: &HIRES_Y0,
-            reference: &HIRES_REF,
-            ratio: 1e-4,
-            make: || Box::new(Hires),
-        },
-        Problem {
-            name: "rober",
-            t1: ROBER_T1,
-            y0: &[1.0, 0.0, 0.0],
-            reference: &ROBER_REF,
-            ratio: 1e-10,
-            make: || Box::new(Rober),
-        },
-        Problem {
-            name: "vdpol",
-            t1: 2.0,
-            y0: &VDPOL_Y0,
-            reference: &VDPOL_REF,
-            ratio: 1.0,
-            make: || Box::new(Vdpol),
-        },
-    ]
-}
 
 fn run(solver: &mut Solver, p: &Problem, o: &Options) -> Solution {
     let mut sys = (p.make)();
@@ -64,7 +26,7 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     group.warm_up_time(Duration::from_millis(300));
     group.measurement_time(Duration::from_secs(2));
-    for p in problems() {
+    for p in test_set_problems() {
         for method in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
             for rtol in [1e-6, 1e-8] {
                 // Only the final state is needed: output at t1 alone.

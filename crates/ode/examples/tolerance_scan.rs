@@ -12,18 +12,7 @@
 mod common;
 
 use common::*;
-use sinew_ode::{Method, Options, Solver, System, ToleranceMode};
-
-/// One Test Set problem: name, end time, initial state, reference end
-/// state, atol/rtol ratio and the system.
-struct Problem {
-    name: &'static str,
-    t1: f64,
-    y0: &'static [f64],
-    reference: &'static [f64],
-    ratio: f64,
-    system: fn() -> Box<dyn System>,
-}
+use sinew_ode::{Method, Options, Solver, ToleranceMode};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -36,32 +25,7 @@ fn main() {
         Some("calibrated") => ToleranceMode::Calibrated,
         _ => ToleranceMode::Local,
     };
-    let problems = [
-        Problem {
-            name: "hires",
-            t1: HIRES_T1,
-            y0: &HIRES_Y0,
-            reference: &HIRES_REF,
-            ratio: 1e-4,
-            system: || Box::new(Hires),
-        },
-        Problem {
-            name: "rober",
-            t1: ROBER_T1,
-            y0: &[1.0, 0.0, 0.0],
-            reference: &ROBER_REF,
-            ratio: 1e-10,
-            system: || Box::new(Rober),
-        },
-        Problem {
-            name: "vdpol",
-            t1: 2.0,
-            y0: &VDPOL_Y0,
-            reference: &VDPOL_REF,
-            ratio: 1.0,
-            system: || Box::new(Vdpol),
-        },
-    ];
+    let problems = test_set_problems();
     let rtols: Vec<f64> = match mode {
         ToleranceMode::Local => (8..=14).map(|k| 10f64.powi(-k)).collect(),
         _ => vec![1e-4, 1e-6, 1e-8],
@@ -74,7 +38,7 @@ fn main() {
                 .t_eval(vec![p.t1])
                 .tolerance_mode(mode);
             let mut solver = Solver::new(p.y0.len());
-            let mut sys = (p.system)();
+            let mut sys = (p.make)();
             let start = std::time::Instant::now();
             let result = solver.solve(&mut *sys, 0.0, p.t1, p.y0, &o);
             let elapsed = start.elapsed();

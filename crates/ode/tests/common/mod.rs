@@ -234,3 +234,45 @@ pub fn kepler_energy(y: &[f64]) -> f64 {
 pub fn kepler_angular_momentum(y: &[f64]) -> f64 {
     y[0] * y[3] - y[1] * y[2]
 }
+
+/// A stiff Test Set problem as the benches and examples run it: name, end
+/// time, initial state, reference end state, the atol/rtol ratio it is
+/// scored at, and its system.
+pub struct Problem {
+    pub name: &'static str,
+    pub t1: f64,
+    pub y0: &'static [f64],
+    pub reference: &'static [f64],
+    pub ratio: f64,
+    pub make: fn() -> Box<dyn System>,
+}
+
+/// HIRES, ROBER and VDPOL (eps = 1e-6).
+pub fn test_set_problems() -> [Problem; 3] {
+    [
+        Problem {
+            name: "hires",
+            t1: HIRES_T1,
+            y0: &HIRES_Y0,
+            reference: &HIRES_REF,
+            ratio: 1e-4,
+            make: || Box::new(Hires),
+        },
+        Problem {
+            name: "rober",
+            t1: ROBER_T1,
+            y0: &[1.0, 0.0, 0.0],
+            reference: &ROBER_REF,
+            ratio: 1e-10,
+            make: || Box::new(Rober),
+        },
+        Problem {
+            name: "vdpol",
+            t1: 2.0,
+            y0: &VDPOL_Y0,
+            reference: &VDPOL_REF,
+            ratio: 1.0,
+            make: || Box::new(Vdpol),
+        },
+    ]
+}
