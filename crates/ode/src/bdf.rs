@@ -17,16 +17,13 @@
 use crate::error::Error;
 use crate::jacobian::jacobian;
 use crate::linalg::Lu;
-use crate::mass::{Mass, mass_jacobian};
+use crate::mass::{Mass, floor_algebraic_scale, mass_jacobian};
 use crate::stepper::{Ctx, Stepper, hinit, step_too_small};
 use crate::system::{MassKind, System};
 
 const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
 const MIN_FACTOR: f64 = 0.2;
-/// Round-off floor of an algebraic component's error scale, in units of
-/// `eps * max |y|` (see `Bdf::floor_algebraic_scale`).
-const ALG_ROUNDOFF: f64 = 100.0;
 const MAX_FACTOR: f64 = 10.0;
 /// NDF coefficients (SciPy / MATLAB ode15s).
 const KAPPA: [f64; 6] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
@@ -189,21 +186,11 @@ impl Bdf {
         r
     }
 
-    /// An algebraic component is fixed by its constraint, in which it may
-    /// be cancelled from much larger terms (ROBER's `y3 = 1 - y1 - y2`):
-    /// its correction then carries the round-off of the state, and asking
-    /// for less (an `atol` of 1e-18 on `y3`) only collapses the step. Its
-    /// scale is floored at `ALG_ROUNDOFF * eps * max |y|`.
+    /// Floors the algebraic components' error scale at their round-off
+    /// (`mass::floor_algebraic_scale`).
     fn floor_algebraic_scale(&mut self) {
-        if !self.any_algebraic {
-            return;
-        }
-        let ymax = self.y_predict.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let floor = ALG_ROUNDOFF * f64::EPSILON * ymax;
-        for (s, &alg) in self.scale.iter_mut().zip(&self.algebraic) {
-            if alg {
-                *s = s.max(floor);
-            }
+        if self.any_algebraic {
+            floor_algebraic_scale(&mut self.scale, &self.algebraic, &self.y_predict);
         }
     }
 
@@ -278,13 +265,7 @@ impl Stepper for Bdf {
         self.d[0].copy_from_slice(x);
         if segment == 0 {
             self.mass.start(sys, t, x);
-            self.any_algebraic = false;
-            for j in 0..self.n {
-                let zero_column = self.mass.kind() == MassKind::Constant
-                    && (0..self.n).all(|i| self.mass.at(i, j) == 0.0);
-                self.algebraic[j] = zero_column;
-                self.any_algebraic |= zero_column;
-            }
+            self.any_algebraic = self.mass.algebraic_components(&mut self.algebraic);
             if self.mass.kind() == MassKind::StateDependent {
                 self.m_iter.resize(self.n * self.n, 0.0);
                 self.dm.resize(self.n * self.n, 0.0);

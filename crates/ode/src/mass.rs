@@ -114,6 +114,37 @@ impl Mass {
             self.m[i * self.n + j]
         }
     }
+
+    /// Marks the algebraic components of a constant `M` (its zero columns)
+    /// in `out`; returns whether there is any.
+    pub(crate) fn algebraic_components(&self, out: &mut [bool]) -> bool {
+        let constant = self.kind == MassKind::Constant;
+        let mut any = false;
+        for (j, a) in out.iter_mut().enumerate() {
+            *a = constant && (0..self.n).all(|i| self.at(i, j) == 0.0);
+            any |= *a;
+        }
+        any
+    }
+}
+
+/// Round-off floor of an algebraic component's error scale, in units of
+/// `eps * max |y|` (see [`floor_algebraic_scale`]).
+const ALG_ROUNDOFF: f64 = 100.0;
+
+/// An algebraic component is fixed by its constraint, in which it may be
+/// cancelled from much larger terms (ROBER's `y3 = 1 - y1 - y2`): its
+/// Newton corrections then carry the round-off of the state, and asking
+/// for less (an `atol` of 1e-18 on `y3`) only collapses the step. Its error
+/// scale is floored at `ALG_ROUNDOFF * eps * max |y|`.
+pub(crate) fn floor_algebraic_scale(scale: &mut [f64], algebraic: &[bool], y: &[f64]) {
+    let ymax = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = ALG_ROUNDOFF * f64::EPSILON * ymax;
+    for (s, &alg) in scale.iter_mut().zip(algebraic) {
+        if alg {
+            *s = s.max(floor);
+        }
+    }
 }
 
 #[cfg(test)]

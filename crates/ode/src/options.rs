@@ -41,10 +41,10 @@ pub enum ToleranceMode {
     /// Default. The implicit methods scale both tolerances by a measured
     /// factor per method (see [`ToleranceMode::factor_at`]) so that at
     /// equal `rtol` they deliver at least the significant digits of SciPy's
-    /// `Radau` on the Test Set problems HIRES, ROBER and VDPOL (the crate's
-    /// work-precision table): RADAU5 and Rodas5P by a fixed factor, BDF by
-    /// `rtol' = 0.1 rtol^1.5` down to `1e-13`. The explicit methods use the
-    /// tolerances as given (factor 1).
+    /// `Radau` on the Test Set problems HIRES, ROBER, VDPOL, OREGO and
+    /// POLLU (the crate's work-precision table): RADAU5 and Rodas5P by a
+    /// fixed factor, BDF by `rtol' = 0.1 rtol^1.5` down to `1e-13`. The
+    /// explicit methods use the tolerances as given (factor 1).
     #[default]
     Calibrated,
     /// The tolerances are the local error target of every method, as given
@@ -67,10 +67,12 @@ impl ToleranceMode {
     /// `benches/scipy_reference.py`, results in the crate docs) as the
     /// largest of `1, 0.5, 0.3, 10^-k` meeting the digit target with a lead
     /// of at least 0.2 digit (room for floating-point differences between
-    /// platforms) on HIRES, ROBER and VDPOL at rtol `1e-6` and `1e-8`:
-    /// RADAU5 `0.3` (as given it falls 0.05 digit short of SciPy on VDPOL
-    /// at `1e-8`; `0.5` leads by only 0.02 on HIRES at `1e-6`), Rodas5P
-    /// `1e-3` (VDPOL needs it; HIRES and ROBER alone would need `1e-1`).
+    /// platforms) on HIRES, ROBER, VDPOL, OREGO and POLLU at rtol `1e-6`
+    /// and `1e-8`:
+    /// RADAU5 `0.1` (POLLU at `1e-6` needs it: `0.3` falls 0.9 digit short
+    /// of SciPy there, in a run of 34 steps; on HIRES, ROBER and VDPOL `0.3`
+    /// sufficed), Rodas5P `1e-3` (VDPOL needs it; HIRES and ROBER alone
+    /// would need `1e-1`).
     /// BDF's factor depends on the tolerance, so this returns its value at
     /// `rtol = 1e-6` (`1e-4`); see [`ToleranceMode::factor_at`].
     pub fn factor(self, method: Method) -> f64 {
@@ -93,8 +95,9 @@ impl ToleranceMode {
     /// about 0.8 digit per decade of its own tolerance, while SciPy's Radau
     /// gains about 1.2 per decade of `rtol`, so no fixed factor serves both
     /// `1e-6` and `1e-8`. The power law gives BDF SciPy Radau's digits on
-    /// HIRES, ROBER and VDPOL at both, with a lead of at least 0.3 digit
-    /// (measured in the crate docs); it needs internal rtols of `1e-10` at
+    /// HIRES, ROBER, VDPOL, OREGO and POLLU at both, with a lead of at
+    /// least 0.15 digit (OREGO at `1e-8`; 0.3 on the others; measured in
+    /// the crate docs); it needs internal rtols of `1e-10` at
     /// `1e-6` (ROBER: `1e-9` falls 0.01 digit short) and `1e-13` at `1e-8`
     /// (ROBER and VDPOL: `1e-12` falls 0.2 and 0.4 short).
     pub fn factor_at(self, method: Method, rtol_min: f64) -> f64 {
@@ -124,7 +127,7 @@ const BDF_RTOL_FLOOR: f64 = 1e-13;
 const BDF_FACTOR_SCALE: f64 = 0.1;
 
 /// Calibrated tolerance factor of RADAU5 (see [`ToleranceMode::factor`]).
-const RADAU5_FACTOR: f64 = 0.3;
+const RADAU5_FACTOR: f64 = 0.1;
 /// Calibrated tolerance factor of Rodas5P (see [`ToleranceMode::factor`]).
 const RODAS5P_FACTOR: f64 = 1e-3;
 

@@ -10,7 +10,7 @@
 use crate::error::Error;
 use crate::jacobian::jacobian;
 use crate::linalg::{ComplexLu, Lu};
-use crate::mass::Mass;
+use crate::mass::{Mass, floor_algebraic_scale};
 use crate::stepper::{Ctx, Stepper, clamp_step, hinit, step_too_small};
 use crate::system::{MassKind, System};
 
@@ -109,6 +109,10 @@ pub(crate) struct Radau5 {
     mw: [Vec<f64>; 3],
     cont: [Vec<f64>; 4],
     scal: Vec<f64>,
+    /// Algebraic components of a constant mass (zero columns of `M`): their
+    /// error scale is floored at the round-off of the state.
+    algebraic: Vec<bool>,
+    any_algebraic: bool,
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
     jac: Vec<f64>,
@@ -151,6 +155,8 @@ impl Radau5 {
             mw: std::array::from_fn(|_| v()),
             cont: std::array::from_fn(|_| v()),
             scal: v(),
+            algebraic: vec![false; n],
+            any_algebraic: false,
             tmp: v(),
             tmp2: v(),
             jac: vec![0.0; n * n],
@@ -179,6 +185,9 @@ impl Radau5 {
     fn update_scal(&mut self) {
         for i in 0..self.n {
             self.scal[i] = self.atol[i] + self.rtol[i] * self.x[i].abs();
+        }
+        if self.any_algebraic {
+            floor_algebraic_scale(&mut self.scal, &self.algebraic, &self.x);
         }
     }
 
@@ -411,6 +420,7 @@ impl Stepper for Radau5 {
         self.h_old = 0.0;
         if segment == 0 {
             self.mass.start(sys, t, x);
+            self.any_algebraic = self.mass.algebraic_components(&mut self.algebraic);
         } else {
             self.mass.refresh(sys, t, x);
         }

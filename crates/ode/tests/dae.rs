@@ -82,10 +82,12 @@ fn rober_as_dae_matches_the_reference() {
         let y = sol.last_state().unwrap();
         let d = scd(y, &ROBER_REF, ratio);
         println!("{m:?} ROBER DAE: scd {d:.2}, steps {}", sol.stats.naccept);
-        // The promised 6 digits minus 0.5 of slack (measured: Radau5 9.88,
-        // Rodas5P 9.38, Bdf 6.89; BDF reaches this only since the round-off
-        // floor of its algebraic components' error scale: before, its step
-        // collapsed on y3 = 1 - y1 - y2 once atol fell below ~1e-16).
+        // The promised 6 digits minus 0.5 of slack (measured: Radau5 10.42,
+        // Rodas5P 9.38, Bdf 8.46). BDF and RADAU5 reach this only with the
+        // round-off floor of their algebraic components' error scale:
+        // without it Newton stalls on y3 = 1 - y1 - y2 once atol falls below
+        // ~1e-16 (BDF's step collapsed; RADAU5 failed to converge at
+        // t = 4.8e-6 with its calibrated atol 1e-17).
         assert!(d >= 6.0 - 0.5, "{m:?}: scd {d}");
         // The algebraic row is solved at every step: residual at round-off
         // times the Newton tolerance.

@@ -1,5 +1,5 @@
 //! Accuracy of the stiff methods on the Test Set for IVP Solvers problems
-//! HIRES, VDPOL (eps = 1e-6) and ROBER (to t = 1e11), scored in
+//! HIRES, VDPOL (eps = 1e-6), ROBER (to t = 1e11), OREGO and POLLU, scored in
 //! significant correct digits (`common::scd`, the Test Set's mixed error
 //! `-log10 max_i |y_i - ref_i| / (atol/rtol + |ref_i|)`), with the
 //! atol/rtol ratio each problem is run at.
@@ -8,56 +8,33 @@ mod common;
 use common::*;
 use sinew_ode::{Method, Options, Solution, solve};
 
-struct Case {
-    name: &'static str,
-    ratio: f64,
+/// The Test Set problem called `name` (`common::test_set_problems`).
+fn problem(name: &str) -> Problem {
+    test_set_problems()
+        .into_iter()
+        .find(|p| p.name == name)
+        .expect("a Test Set problem")
 }
 
-const HIRES: Case = Case {
-    name: "hires",
-    ratio: 1e-4,
-};
-const VDPOL: Case = Case {
-    name: "vdpol",
-    ratio: 1.0,
-};
-const ROBER: Case = Case {
-    name: "rober",
-    ratio: 1e-10,
-};
-
-fn run(case: &Case, method: Method, rtol: f64) -> (f64, Solution) {
-    let o = Options::new(method).rtol(rtol).atol(rtol * case.ratio);
-    let (sol, reference): (Solution, &[f64]) = match case.name {
-        "hires" => (
-            solve(&mut Hires, 0.0, HIRES_T1, &HIRES_Y0, &o).unwrap(),
-            &HIRES_REF,
-        ),
-        "vdpol" => (
-            solve(&mut Vdpol, 0.0, 2.0, &VDPOL_Y0, &o).unwrap(),
-            &VDPOL_REF,
-        ),
-        _ => (
-            solve(&mut Rober, 0.0, ROBER_T1, &[1.0, 0.0, 0.0], &o).unwrap(),
-            &ROBER_REF,
-        ),
-    };
-    (scd(sol.last_state().unwrap(), reference, case.ratio), sol)
+fn run(name: &str, method: Method, rtol: f64) -> (f64, Solution) {
+    let p = problem(name);
+    let o = Options::new(method).rtol(rtol).atol(rtol * p.ratio);
+    let sol = solve(&mut *(p.make)(), 0.0, p.t1, p.y0, &o).unwrap();
+    (scd(sol.last_state().unwrap(), p.reference, p.ratio), sol)
 }
 
-fn check(method: Method, case: &Case, margins: [f64; 3]) {
+fn check(method: Method, name: &str, margins: [f64; 3]) {
     for (k, rtol) in [1e-4, 1e-6, 1e-8].into_iter().enumerate() {
-        let (d, sol) = run(case, method, rtol);
+        let (d, sol) = run(name, method, rtol);
         let s = sol.stats;
         println!(
             "{} {method:?} rtol {rtol:e}: scd {d:.2} steps {} rej {} nfev {} njev {} nlu {}",
-            case.name, s.naccept, s.nreject, s.nfev, s.njev, s.nlu
+            name, s.naccept, s.nreject, s.nfev, s.njev, s.nlu
         );
         if std::env::var("MEASURE").is_err() {
             assert!(
                 d >= -rtol.log10() - margins[k],
-                "{} {method:?} rtol {rtol}: scd {d}",
-                case.name
+                "{name} {method:?} rtol {rtol}: scd {d}"
             );
         }
     }
@@ -68,32 +45,42 @@ fn check(method: Method, case: &Case, margins: [f64; 3]) {
 // stiff_accuracy -- --nocapture`) minus 0.5 digit of slack against
 // floating-point differences between platforms, floored at zero. Measured
 // with the default `ToleranceMode::Calibrated`:
-//   Radau5  HIRES 5.37 7.59 9.92 | VDPOL 6.68 9.10 11.51 | ROBER 6.93 9.88 11.90
-//   Rodas5P HIRES 7.70 10.11 11.80 | VDPOL 7.27 9.25 11.18 | ROBER 7.50 9.38 11.33
+//   Radau5  HIRES 6.47 7.95 10.47 | VDPOL 6.76 9.87 12.15 | ROBER 7.72 10.42 12.37
+//           OREGO 6.47 8.48 10.94 | POLLU 4.04 7.67 11.25
+//   Rodas5P HIRES 7.70 10.11 11.80 | VDPOL 7.27 9.25 11.24 | ROBER 7.50 9.38 11.33
+//           OREGO 7.47 9.63 11.74 | POLLU 8.06 9.49 11.87
 //   Bdf     HIRES 5.99 8.67 11.23 | VDPOL 5.95 8.84 11.47 | ROBER 6.05 8.46 10.88
-// All three exceed the promise everywhere (margins 0; they were 1.0, 0.6
-// and up to 1.6 before the tolerances were calibrated). BDF's lead is the
-// smallest (1.95 digits, VDPOL at 1e-4).
+//           OREGO 4.95 7.47 9.96 | POLLU 6.40 9.02 11.46
+// Every case meets the promise; only RADAU5 on POLLU at 1e-4 is within 0.5
+// digit of it (a run of 22 steps whose error depends on where they fall:
+// 4.0 to 5.5 digits for initial steps from 1e-12 to 1e-5), hence its margin.
+
+const PROBLEMS: [&str; 5] = ["hires", "vdpol", "rober", "orego", "pollu"];
 
 #[test]
 fn radau5_test_set() {
-    check(Method::Radau5, &HIRES, [0.0, 0.0, 0.0]);
-    check(Method::Radau5, &VDPOL, [0.0, 0.0, 0.0]);
-    check(Method::Radau5, &ROBER, [0.0, 0.0, 0.0]);
+    for name in PROBLEMS {
+        let m = if name == "pollu" {
+            [0.46, 0.0, 0.0]
+        } else {
+            [0.0; 3]
+        };
+        check(Method::Radau5, name, m);
+    }
 }
 
 #[test]
 fn rodas5p_test_set() {
-    check(Method::Rodas5P, &HIRES, [0.0, 0.0, 0.0]);
-    check(Method::Rodas5P, &VDPOL, [0.0, 0.0, 0.0]);
-    check(Method::Rodas5P, &ROBER, [0.0, 0.0, 0.0]);
+    for name in PROBLEMS {
+        check(Method::Rodas5P, name, [0.0; 3]);
+    }
 }
 
 #[test]
 fn bdf_test_set() {
-    check(Method::Bdf, &HIRES, [0.0, 0.0, 0.0]);
-    check(Method::Bdf, &VDPOL, [0.0, 0.0, 0.0]);
-    check(Method::Bdf, &ROBER, [0.0, 0.0, 0.0]);
+    for name in PROBLEMS {
+        check(Method::Bdf, name, [0.0; 3]);
+    }
 }
 
 /// SciPy's Radau scores on the same problems and tolerances, written by
@@ -108,32 +95,24 @@ fn implicit_methods_reach_scipy_radau_digits() {
             continue;
         }
         let f: Vec<&str> = line.split(',').collect();
-        let case = match f[0] {
-            "hires" => &HIRES,
-            "vdpol" => &VDPOL,
-            _ => &ROBER,
-        };
+        let name = f[0];
         let rtol: f64 = f[1].parse().unwrap();
         let scipy: f64 = f[2].parse().unwrap();
         rows += 1;
         for method in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
-            let (d, _) = run(case, method, rtol);
-            println!(
-                "{} {method:?} rtol {rtol:e}: scd {d:.2} vs SciPy Radau {scipy:.2}",
-                case.name
-            );
+            let (d, _) = run(name, method, rtol);
+            println!("{name} {method:?} rtol {rtol:e}: scd {d:.2} vs SciPy Radau {scipy:.2}");
             // No slack: the calibration (`ToleranceMode::factor_at`) leaves
-            // a measured lead of at least 0.2 digit (Rodas5P, VDPOL, 1e-8;
-            // BDF's smallest is 0.32, VDPOL at 1e-6), room for
-            // floating-point differences between platforms.
+            // a measured lead of at least 0.15 digit (BDF, OREGO, 1e-8; next
+            // Rodas5P, VDPOL, 1e-8, 0.26), room for floating-point
+            // differences between platforms.
             assert!(
                 d >= scipy,
-                "{} {method:?} rtol {rtol}: scd {d} < SciPy Radau {scipy}",
-                case.name
+                "{name} {method:?} rtol {rtol}: scd {d} < SciPy Radau {scipy}"
             );
         }
     }
-    assert_eq!(rows, 6, "three problems at rtol 1e-6 and 1e-8");
+    assert_eq!(rows, 10, "five problems at rtol 1e-6 and 1e-8");
 }
 
 /// BDF at tight local tolerances through VDPOL's jumps. Correcting with

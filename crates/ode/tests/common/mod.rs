@@ -247,8 +247,8 @@ pub struct Problem {
     pub make: fn() -> Box<dyn System>,
 }
 
-/// HIRES, ROBER and VDPOL (eps = 1e-6).
-pub fn test_set_problems() -> [Problem; 3] {
+/// HIRES, ROBER, VDPOL (eps = 1e-6), OREGO and POLLU.
+pub fn test_set_problems() -> [Problem; 5] {
     [
         Problem {
             name: "hires",
@@ -274,5 +274,322 @@ pub fn test_set_problems() -> [Problem; 3] {
             ratio: 1.0,
             make: || Box::new(Vdpol),
         },
+        Problem {
+            name: "orego",
+            t1: OREGO_T1,
+            y0: &OREGO_Y0,
+            reference: &OREGO_REF,
+            ratio: 1.0,
+            make: || Box::new(Orego),
+        },
+        Problem {
+            name: "pollu",
+            t1: POLLU_T1,
+            y0: &POLLU_Y0,
+            reference: &POLLU_REF,
+            ratio: 1.0,
+            make: || Box::new(Pollu),
+        },
     ]
+}
+
+/// OREGO, the Oregonator (Test Set, orego.f), t in [0, 360].
+pub struct Orego;
+pub const OREGO_T1: f64 = 360.0;
+pub const OREGO_Y0: [f64; 3] = [1.0, 2.0, 3.0];
+/// Reference at t = 360 (orego.f, subroutine `solut`).
+pub const OREGO_REF: [f64; 3] = [
+    0.1000814870318523e1,
+    0.1228178521549917e4,
+    0.1320554942846706e3,
+];
+const OREGO_S: f64 = 77.27;
+const OREGO_Q: f64 = 8.375e-6;
+const OREGO_W: f64 = 0.161;
+impl System for Orego {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = OREGO_S * (y[1] - y[0] * y[1] + y[0] - OREGO_Q * y[0] * y[0]);
+        f[1] = (-y[1] - y[0] * y[1] + y[2]) / OREGO_S;
+        f[2] = OREGO_W * (y[0] - y[2]);
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
+        j[0] = OREGO_S * (1.0 - y[1] - 2.0 * OREGO_Q * y[0]);
+        j[1] = OREGO_S * (1.0 - y[0]);
+        j[2] = 0.0;
+        j[3] = -y[1] / OREGO_S;
+        j[4] = (-1.0 - y[0]) / OREGO_S;
+        j[5] = 1.0 / OREGO_S;
+        j[6] = OREGO_W;
+        j[7] = 0.0;
+        j[8] = -OREGO_W;
+        true
+    }
+}
+
+/// POLLU, the air pollution model of Verwer (1994) (Test Set, pollu.f):
+/// 20 species, 25 reactions, t in [0, 60]. Written as its reaction list:
+/// rate `k * y[a]` or `k * y[a] * y[b]`, and the species each reaction
+/// consumes and produces (with multiplicity), so `f` and the exact
+/// Jacobian come from the same table.
+pub struct Pollu;
+pub const POLLU_T1: f64 = 60.0;
+pub const POLLU_Y0: [f64; 20] = [
+    0.0, 0.2, 0.0, 0.04, 0.0, 0.0, 0.1, 0.3, 0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.007, 0.0,
+    0.0, 0.0,
+];
+/// Reference at t = 60 (pollu.f, subroutine `solut`: RADAU5 in quadruple
+/// precision, rtol = atol = 1.1e-18).
+pub const POLLU_REF: [f64; 20] = [
+    0.5646255480022769e-1,
+    0.1342484130422339,
+    0.4139734331099427e-8,
+    0.5523140207484359e-2,
+    0.2018977262302196e-6,
+    0.1464541863493966e-6,
+    0.7784249118997964e-1,
+    0.3245075353396018,
+    0.7494013383880406e-2,
+    0.1622293157301561e-7,
+    0.1135863833257075e-7,
+    0.2230505975721359e-2,
+    0.2087162882798630e-3,
+    0.1396921016840158e-4,
+    0.8964884856898295e-2,
+    0.4352846369330103e-17,
+    0.6899219696263405e-2,
+    0.1007803037365946e-3,
+    0.1772146513969984e-5,
+    0.5682943292316392e-4,
+];
+/// One POLLU reaction: rate constant, reactants (0-based; `usize::MAX` for
+/// a first-order reaction's missing second), species consumed, produced.
+struct Reaction {
+    k: f64,
+    a: usize,
+    b: usize,
+    consumed: &'static [usize],
+    produced: &'static [usize],
+}
+const NONE: usize = usize::MAX;
+/// pollu.f's reactions r1 … r25 with 0-based species indices.
+const POLLU_REACTIONS: [Reaction; 25] = [
+    Reaction {
+        k: 0.35,
+        a: 0,
+        b: NONE,
+        consumed: &[0],
+        produced: &[1, 2],
+    },
+    Reaction {
+        k: 0.266e2,
+        a: 1,
+        b: 3,
+        consumed: &[1, 3],
+        produced: &[0],
+    },
+    Reaction {
+        k: 0.123e5,
+        a: 4,
+        b: 1,
+        consumed: &[4, 1],
+        produced: &[0, 5],
+    },
+    Reaction {
+        k: 0.86e-3,
+        a: 6,
+        b: NONE,
+        consumed: &[6],
+        produced: &[4, 4, 7],
+    },
+    Reaction {
+        k: 0.82e-3,
+        a: 6,
+        b: NONE,
+        consumed: &[6],
+        produced: &[7],
+    },
+    Reaction {
+        k: 0.15e5,
+        a: 6,
+        b: 5,
+        consumed: &[6, 5],
+        produced: &[4, 7],
+    },
+    Reaction {
+        k: 0.13e-3,
+        a: 8,
+        b: NONE,
+        consumed: &[8],
+        produced: &[4, 7, 9],
+    },
+    Reaction {
+        k: 0.24e5,
+        a: 8,
+        b: 5,
+        consumed: &[8, 5],
+        produced: &[10],
+    },
+    Reaction {
+        k: 0.165e5,
+        a: 10,
+        b: 1,
+        consumed: &[10, 1],
+        produced: &[0, 9, 11],
+    },
+    Reaction {
+        k: 0.9e4,
+        a: 10,
+        b: 0,
+        consumed: &[10, 0],
+        produced: &[12],
+    },
+    Reaction {
+        k: 0.22e-1,
+        a: 12,
+        b: NONE,
+        consumed: &[12],
+        produced: &[0, 10],
+    },
+    Reaction {
+        k: 0.12e5,
+        a: 9,
+        b: 1,
+        consumed: &[9, 1],
+        produced: &[0, 13],
+    },
+    Reaction {
+        k: 0.188e1,
+        a: 13,
+        b: NONE,
+        consumed: &[13],
+        produced: &[4, 6],
+    },
+    Reaction {
+        k: 0.163e5,
+        a: 0,
+        b: 5,
+        consumed: &[0, 5],
+        produced: &[14],
+    },
+    Reaction {
+        k: 0.48e7,
+        a: 2,
+        b: NONE,
+        consumed: &[2],
+        produced: &[3],
+    },
+    Reaction {
+        k: 0.35e-3,
+        a: 3,
+        b: NONE,
+        consumed: &[3],
+        produced: &[15],
+    },
+    Reaction {
+        k: 0.175e-1,
+        a: 3,
+        b: NONE,
+        consumed: &[3],
+        produced: &[2],
+    },
+    Reaction {
+        k: 0.1e9,
+        a: 15,
+        b: NONE,
+        consumed: &[15],
+        produced: &[5, 5],
+    },
+    Reaction {
+        k: 0.444e12,
+        a: 15,
+        b: NONE,
+        consumed: &[15],
+        produced: &[2],
+    },
+    Reaction {
+        k: 0.124e4,
+        a: 16,
+        b: 5,
+        consumed: &[16, 5],
+        produced: &[4, 17],
+    },
+    Reaction {
+        k: 0.21e1,
+        a: 18,
+        b: NONE,
+        consumed: &[18],
+        produced: &[1],
+    },
+    Reaction {
+        k: 0.578e1,
+        a: 18,
+        b: NONE,
+        consumed: &[18],
+        produced: &[0, 2],
+    },
+    Reaction {
+        k: 0.474e-1,
+        a: 0,
+        b: 3,
+        consumed: &[0, 3],
+        produced: &[18],
+    },
+    Reaction {
+        k: 0.178e4,
+        a: 18,
+        b: 0,
+        consumed: &[18, 0],
+        produced: &[19],
+    },
+    Reaction {
+        k: 0.312e1,
+        a: 19,
+        b: NONE,
+        consumed: &[19],
+        produced: &[0, 18],
+    },
+];
+impl System for Pollu {
+    fn dim(&self) -> usize {
+        20
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], f: &mut [f64]) {
+        f.fill(0.0);
+        for r in &POLLU_REACTIONS {
+            let rate = if r.b == NONE {
+                r.k * y[r.a]
+            } else {
+                r.k * y[r.a] * y[r.b]
+            };
+            for &i in r.consumed {
+                f[i] -= rate;
+            }
+            for &i in r.produced {
+                f[i] += rate;
+            }
+        }
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
+        j.fill(0.0);
+        for r in &POLLU_REACTIONS {
+            // d rate / d y: (column, value) pairs.
+            let d: [(usize, f64); 2] = if r.b == NONE {
+                [(r.a, r.k), (NONE, 0.0)]
+            } else {
+                [(r.a, r.k * y[r.b]), (r.b, r.k * y[r.a])]
+            };
+            for &(c, v) in d.iter().filter(|(c, _)| *c != NONE) {
+                for &i in r.consumed {
+                    j[i * 20 + c] -= v;
+                }
+                for &i in r.produced {
+                    j[i * 20 + c] += v;
+                }
+            }
+        }
+        true
+    }
 }
