@@ -1,5 +1,5 @@
 //! Work-precision benchmark of the stiff methods on the Test Set problems
-//! HIRES, ROBER and VDPOL (eps = 1e-6) at rtol 1e-6 and 1e-8.
+//! HIRES, ROBER, VDPOL (eps = 1e-6), OREGO and POLLU at rtol 1e-6 and 1e-8.
 //!
 //! Run: `cargo bench -p sinew-ode --bench work_precision`. For each case the
 //! scored digits (Test Set mixed-error scd, see `tests/common/mod.rs`) and

@@ -27,10 +27,7 @@ fn main() {
     };
     let problems = test_set_problems();
     let rtols: Vec<f64> = match mode {
-        ToleranceMode::Local => match std::env::var("RTOLS") {
-            Ok(v) => v.split(',').map(|x| x.parse().unwrap()).collect(),
-            Err(_) => (8..=14).map(|k| 10f64.powi(-k)).collect(),
-        },
+        ToleranceMode::Local => (8..=14).map(|k| 10f64.powi(-k)).collect(),
         _ => vec![1e-4, 1e-6, 1e-8],
     };
     for p in &problems {
@@ -40,10 +37,6 @@ fn main() {
                 .atol(rtol * p.ratio)
                 .t_eval(vec![p.t1])
                 .tolerance_mode(mode);
-            let o = match std::env::var("H0") {
-                Ok(v) => o.h0(v.parse().unwrap()),
-                Err(_) => o,
-            };
             let mut solver = Solver::new(p.y0.len());
             let mut sys = (p.make)();
             let start = std::time::Instant::now();

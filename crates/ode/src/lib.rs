@@ -156,9 +156,11 @@
 //! significant correct digits of the mixed error,
 //! `scd = -log10( max_i |y_i - ref_i| / (atol/rtol + |ref_i|) )`, against
 //! the reference end values of the Test Set's `solut` routines (HIRES at
-//! `t = 321.8122`, VDPOL with ε = 1e-6 at `t = 2`, ROBER at `t = 1e11`),
-//! run with `atol = ratio * rtol`, ratio 1e-4 (HIRES), 1 (VDPOL), 1e-10
-//! (ROBER), exact Jacobians, the default [`ToleranceMode::Calibrated`].
+//! `t = 321.8122`, VDPOL with ε = 1e-6 at `t = 2`, ROBER at `t = 1e11`,
+//! OREGO at `t = 360`, POLLU, 20 species, at `t = 60`), run with
+//! `atol = ratio * rtol`, ratio 1e-4 (HIRES), 1e-10 (ROBER), 1 (VDPOL,
+//! OREGO, POLLU), exact Jacobians, the default
+//! [`ToleranceMode::Calibrated`].
 //! Measured in one session, side by side, on the project's 2-core Xeon VM
 //! (`uptime` load average 1.9 at the start of the Rust run, 2.4 at the end
 //! of the SciPy run; another engineer's build ran alongside), 2026-12-13:
@@ -171,36 +173,56 @@
 //!
 //! | problem | method | rtol | scd | steps | nfev | njev | nlu | time | SciPy Radau time / time |
 //! |---|---|---|---|---|---|---|---|---|---|
-//! | HIRES | Radau5 | 1e-6 | 7.59 | 259 | 2268 | 145 | 354 | 651 µs | 103 |
-//! | HIRES | Radau5 | 1e-8 | 9.92 | 820 | 6519 | 323 | 804 | 1.66 ms | 159 |
-//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 2.25 ms | 30 |
-//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 8.65 ms | 31 |
-//! | HIRES | Bdf | 1e-6 | 8.67 | 1356 | 4152 | 48 | 280 | 1.45 ms | 46 |
-//! | HIRES | Bdf | 1e-8 | 11.23 | 3999 | 9345 | 7 | 679 | 3.38 ms | 79 |
-//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 66.8 ms | |
-//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 265.3 ms | |
-//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 61.5 ms | |
-//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 91.4 ms | |
-//! | ROBER | Radau5 | 1e-6 | 9.88 | 691 | 5184 | 410 | 870 | 626 µs | 308 |
-//! | ROBER | Radau5 | 1e-8 | 11.90 | 2194 | 16461 | 651 | 1438 | 1.5 ms | 334 |
-//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 807 µs | 239 |
-//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.75 ms | 182 |
-//! | ROBER | Bdf | 1e-6 | 8.46 | 3532 | 11345 | 34 | 629 | 1.73 ms | 111 |
-//! | ROBER | Bdf | 1e-8 | 10.88 | 10026 | 24274 | 11 | 1688 | 4.35 ms | 115 |
-//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 192.7 ms | |
-//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 500.3 ms | |
-//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 139.5 ms | |
-//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 232.1 ms | |
-//! | VDPOL | Radau5 | 1e-6 | 9.10 | 1164 | 9123 | 476 | 1858 | 679 µs | 280 |
-//! | VDPOL | Radau5 | 1e-8 | 11.51 | 3731 | 28578 | 806 | 5556 | 2.08 ms | 264 |
-//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 1.86 ms | 102 |
-//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 6.95 ms | 79 |
-//! | VDPOL | Bdf | 1e-6 | 8.84 | 5876 | 18632 | 104 | 1100 | 2.32 ms | 82 |
-//! | VDPOL | Bdf | 1e-8 | 11.47 | 17192 | 38425 | 17 | 2898 | 5.31 ms | 104 |
-//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 190.0 ms | |
-//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 550.7 ms | |
-//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 152.0 ms | |
-//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 427.5 ms | |
+//! | HIRES | Radau5 | 1e-6 | 7.95 | 340 | 2886 | 183 | 428 | 1.11 ms | 45 |
+//! | HIRES | Radau5 | 1e-8 | 10.47 | 1083 | 8495 | 367 | 944 | 3.31 ms | 45 |
+//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 2.78 ms | 18 |
+//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 8.49 ms | 17 |
+//! | HIRES | Bdf | 1e-6 | 8.67 | 1356 | 4152 | 48 | 280 | 1.54 ms | 33 |
+//! | HIRES | Bdf | 1e-8 | 11.23 | 3999 | 9345 | 7 | 679 | 4.63 ms | 32 |
+//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 50.3 ms | |
+//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 147.7 ms | |
+//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 40.3 ms | |
+//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 80.9 ms | |
+//! | ROBER | Radau5 | 1e-6 | 10.42 | 905 | 6793 | 438 | 938 | 793 µs | 134 |
+//! | ROBER | Radau5 | 1e-8 | 12.37 | 2876 | 21571 | 783 | 1812 | 1.94 ms | 163 |
+//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 818 µs | 130 |
+//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.71 ms | 117 |
+//! | ROBER | Bdf | 1e-6 | 8.46 | 3532 | 11345 | 34 | 629 | 1.78 ms | 60 |
+//! | ROBER | Bdf | 1e-8 | 10.88 | 10026 | 24274 | 11 | 1688 | 4.14 ms | 77 |
+//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 106.2 ms | |
+//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 316.5 ms | |
+//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 105.5 ms | |
+//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 207.5 ms | |
+//! | VDPOL | Radau5 | 1e-6 | 9.87 | 1538 | 11892 | 528 | 2370 | 1.14 ms | 148 |
+//! | VDPOL | Radau5 | 1e-8 | 12.15 | 4913 | 37038 | 959 | 7338 | 3.39 ms | 156 |
+//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 2.36 ms | 72 |
+//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 8.55 ms | 62 |
+//! | VDPOL | Bdf | 1e-6 | 8.84 | 5876 | 18632 | 104 | 1100 | 2.31 ms | 73 |
+//! | VDPOL | Bdf | 1e-8 | 11.47 | 17192 | 38425 | 17 | 2898 | 6.24 ms | 85 |
+//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 169.5 ms | |
+//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 527.8 ms | |
+//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 136.0 ms | |
+//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 323.8 ms | |
+//! | OREGO | Radau5 | 1e-6 | 8.48 | 1620 | 13176 | 822 | 2418 | 1.36 ms | 145 |
+//! | OREGO | Radau5 | 1e-8 | 10.94 | 5157 | 39423 | 1366 | 6570 | 3.73 ms | 152 |
+//! | OREGO | Rodas5P | 1e-6 | 9.63 | 4214 | 37956 | 4214 | 4218 | 2.45 ms | 81 |
+//! | OREGO | Rodas5P | 1e-8 | 11.74 | 13585 | 122337 | 13585 | 13595 | 7.79 ms | 73 |
+//! | OREGO | Bdf | 1e-6 | 7.47 | 6157 | 19127 | 183 | 1221 | 2.66 ms | 74 |
+//! | OREGO | Bdf | 1e-8 | 9.96 | 18233 | 42256 | 44 | 3093 | 6.42 ms | 88 |
+//! | OREGO | SciPy Radau | 1e-6 | 7.25 | | 8648 | 309 | 870 | 197.7 ms | |
+//! | OREGO | SciPy Radau | 1e-8 | 9.81 | | 24260 | 681 | 1648 | 566.3 ms | |
+//! | OREGO | SciPy BDF | 1e-6 | 4.14 | | 3947 | 123 | 338 | 143.6 ms | |
+//! | OREGO | SciPy BDF | 1e-8 | 5.80 | | 8721 | 145 | 620 | 347.3 ms | |
+//! | POLLU | Radau5 | 1e-6 | 7.67 | 41 | 322 | 26 | 70 | 457 µs | 87 |
+//! | POLLU | Radau5 | 1e-8 | 11.25 | 118 | 852 | 32 | 100 | 818 µs | 101 |
+//! | POLLU | Rodas5P | 1e-6 | 9.49 | 61 | 551 | 61 | 61 | 346 µs | 115 |
+//! | POLLU | Rodas5P | 1e-8 | 11.87 | 173 | 1559 | 173 | 173 | 1.01 ms | 82 |
+//! | POLLU | Bdf | 1e-6 | 9.02 | 263 | 643 | 7 | 59 | 538 µs | 74 |
+//! | POLLU | Bdf | 1e-8 | 11.46 | 726 | 1489 | 3 | 132 | 1.31 ms | 63 |
+//! | POLLU | SciPy Radau | 1e-6 | 7.30 | | 276 | 12 | 60 | 39.9 ms | |
+//! | POLLU | SciPy Radau | 1e-8 | 9.48 | | 581 | 17 | 82 | 82.4 ms | |
+//! | POLLU | SciPy BDF | 1e-6 | 5.96 | | 173 | 7 | 26 | 27.9 ms | |
+//! | POLLU | SciPy BDF | 1e-8 | 7.71 | | 340 | 7 | 36 | 55.7 ms | |
 //!
 //! Against the target (at equal rtol at least SciPy Radau's digits
 //! in at most 1/20 of its time) all three stiff methods now hold in all six

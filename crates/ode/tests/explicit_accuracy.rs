@@ -1,5 +1,6 @@
-//! Accuracy of the explicit methods on the Arenstorf orbit and a Kepler
-//! orbit, scored in significant correct digits (see `common::scd`).
+//! Accuracy of the explicit methods on the Arenstorf orbit, a Kepler orbit
+//! and the Test Set's Pleiades (PLEI), scored in significant correct digits
+//! (see `common::scd`).
 
 mod common;
 use common::*;
@@ -82,6 +83,37 @@ fn kepler_digits_and_invariants() {
                 assert!(
                     de < tol && dl < tol,
                     "{method:?} rtol {rtol}: dE {de} dL {dl}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn pleiades_digits() {
+    // atol = rtol: positions and velocities are O(1). The close encounters
+    // amplify the local errors, so the global digits fall well below the
+    // promise, as for every code on PLEI: SciPy's DOP853 scores 4.42, 6.06
+    // and 10.98 at rtol 1e-6, 1e-8 and 1e-13 (the last confirms the
+    // reference values).
+    for (method, margins) in [
+        // digits below promised for rtol 1e-4, 1e-6, 1e-8: measured (1.06,
+        // 2.96, 5.52 and 2.61, 3.72, 5.79) minus 0.5 of slack
+        (Method::Dopri5, [3.44, 3.54, 2.98]),
+        (Method::Dop853, [1.89, 2.78, 2.71]),
+    ] {
+        for (k, rtol) in [1e-4, 1e-6, 1e-8].into_iter().enumerate() {
+            let o = Options::new(method).rtol(rtol).atol(rtol);
+            let sol = solve(&mut Plei, 0.0, PLEI_T1, &PLEI_Y0, &o).unwrap();
+            let d = scd(sol.last_state().unwrap(), &PLEI_REF, 1.0);
+            println!(
+                "pleiades {method:?} rtol {rtol:e}: scd {d:.2} nfev {}",
+                sol.stats.nfev
+            );
+            if std::env::var("MEASURE").is_err() {
+                assert!(
+                    d >= promised(rtol) - margins[k],
+                    "{method:?} rtol {rtol}: scd {d}"
                 );
             }
         }
