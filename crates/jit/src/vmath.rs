@@ -195,6 +195,37 @@ impl Vm<'_, '_> {
         self.sel_many(cond, &[(a, b)], true)[0]
     }
 
+    /// `y` with each `(cond, v)` of `rare` applied in order (`y = if cond { v } else { y }`), for
+    /// conditions rarely true in any lane (special arguments): the same result as that chain of
+    /// [`Vm::sel_rare`], but two lanes test all conditions with one branch to one cold block
+    /// (which applies the chain), so the usual path has one test instead of one per condition.
+    pub(crate) fn sel_rare_chain(&mut self, rare: &[(V, V)], y: V) -> V {
+        if self.lanes == Lanes::One {
+            return rare
+                .iter()
+                .fold(y, |y, &(cond, v)| self.b.ins().select(cond, v, y));
+        }
+        let mut any = rare[0].0;
+        for &(cond, _) in &rare[1..] {
+            any = self.b.ins().bor(any, cond);
+        }
+        let any = self.b.ins().vany_true(any);
+        let special = self.b.create_block();
+        let merge = self.b.create_block();
+        let param = self.b.append_block_param(merge, types::F64X2);
+        self.b
+            .ins()
+            .brif(any, special, &[], merge, &[BlockArg::Value(y)]);
+        self.b.set_cold_block(special);
+        self.b.switch_to_block(special);
+        self.b.seal_block(special);
+        let blended = rare.iter().fold(y, |y, &(cond, v)| self.blend(cond, v, y));
+        self.b.ins().jump(merge, &[BlockArg::Value(blended)]);
+        self.b.switch_to_block(merge);
+        self.b.seal_block(merge);
+        param
+    }
+
     /// The plain lane-wise select of two lanes: `bitselect` (a `blendv`) on the mask.
     pub(crate) fn blend(&mut self, cond: V, a: V, b: V) -> V {
         let mask = self
@@ -306,10 +337,9 @@ impl Vm<'_, '_> {
         let y = self.mul(y, s2);
         let over = self.cmpc(FloatCC::GreaterThan, x, OVERFLOW);
         let inf = self.c(f64::INFINITY);
-        let y = self.sel_rare(over, inf, y);
         let under = self.cmpc(FloatCC::LessThan, x, UNDERFLOW);
         let zero = self.c(0.0);
-        self.sel_rare(under, zero, y)
+        self.sel_rare_chain(&[(over, inf), (under, zero)], y)
     }
 
     /// fdlibm's `e^r` for `r = hi - lo`, `|r| ≤ ln2/2`: `1 - ((lo - r·c/(2-c)) - hi)`.
@@ -354,7 +384,10 @@ impl Vm<'_, '_> {
         ];
         let sub = self.cmpc(FloatCC::LessThan, x, f64::MIN_POSITIVE);
         let scaled = self.mulc(x, 18_014_398_509_481_984.0); // 2^54
-        let xs = self.sel_rare(sub, scaled, x);
+        let adj = self.c(54.0);
+        let zero = self.c(0.0);
+        let sa = self.sel_many(sub, &[(scaled, x), (adj, zero)], true);
+        let (xs, adj) = (sa[0], sa[1]);
         // Shift the mantissa range so the exponent field counts from √2/2 (musl's trick).
         let u = self.bits(xs);
         let u = self.iadd(u, (0x3ff0_0000u64 - 0x3fe6_a09e) << 32);
@@ -363,9 +396,6 @@ impl Vm<'_, '_> {
         let eb = self.iadd(e, 0x4330_0000_0000_0000);
         let ef = self.float(eb);
         let dk = self.addc(ef, -(4_503_599_627_370_496.0 + 1023.0));
-        let adj = self.c(54.0);
-        let zero = self.c(0.0);
-        let adj = self.sel_rare(sub, adj, zero);
         let dk = self.sub(dk, adj);
         let m = self.band(u, 0x000f_ffff_ffff_ffff);
         let m = self.iadd(m, 0x3fe6_a09e_u64 << 32);
@@ -394,14 +424,11 @@ impl Vm<'_, '_> {
         let y = self.add(y, kh);
         let neg = self.cmpc(FloatCC::LessThan, x, 0.0);
         let nan = self.c(f64::NAN);
-        let y = self.sel_rare(neg, nan, y);
         let zero_in = self.cmpc(FloatCC::Equal, x, 0.0);
         let ninf = self.c(f64::NEG_INFINITY);
-        let y = self.sel_rare(zero_in, ninf, y);
         let inf_in = self.cmpc(FloatCC::Equal, x, f64::INFINITY);
-        let y = self.sel_rare(inf_in, x, y);
         let nan_in = self.b.ins().fcmp(FloatCC::Unordered, x, x);
-        self.sel_rare(nan_in, x, y)
+        self.sel_rare_chain(&[(neg, nan), (zero_in, ninf), (inf_in, x), (nan_in, x)], y)
     }
 
     /// `asinh x`, as [`sinew_sym::asinh`] computes it: `ln(1 + t)` with `t = |x| + x²/(1 + √(1 + x²))`,
