@@ -14,8 +14,10 @@
 use cranelift_codegen::Context;
 use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::{
-    AbiParam, BlockArg, FuncRef, InstBuilder, MemFlagsData, Signature, Type, UserFuncName, types,
+    AbiParam, BlockArg, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlot, StackSlotData,
+    StackSlotKind, Type, UserFuncName, types,
 };
+use cranelift_codegen::isa::CallConv;
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
 use cranelift_module::{FuncId, Linkage, Module};
@@ -46,7 +48,7 @@ pub(crate) struct Mode {
     /// The ISA has a fused multiply-add (used in the inline polynomials).
     pub(crate) fma: bool,
     /// Scalar code without inline math: evaluate two adjacent calls of the same kind
-    /// ([`pair_key`](crate::passes::pair_key)) as one two-lane inline evaluation.
+    /// ([`pair_key`](crate::passes::pair_key)) as one two-lane evaluation ([`PairKind`]).
     pub(crate) pair_calls: bool,
 }
 
@@ -68,6 +70,215 @@ enum Callee {
     One(&'static str),
     Two(&'static str),
     SinCos,
+    /// A two-lane helper of paired calls ([`PairKind::symbol`], [`PairKind::fallback_symbol`]).
+    Helper(&'static str),
+}
+
+/// A kind of call the scalar code generator evaluates two at a time
+/// ([`pair_key`](crate::passes::pair_key)): an `exp`, `log`, `tanh`, `asinh`, `sin` or `cos`, or a
+/// `sincos`. A pair is one two-lane evaluation of [`crate::vmath`]'s code, emitted inline
+/// ([`PairKind::inline`]) or in an out-of-line helper the kernel calls ([`define_pair_helper`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(crate) enum PairKind {
+    Call(MathFn),
+    SinCos,
+}
+
+impl PairKind {
+    /// Every kind, in [`pair_key`](crate::passes::pair_key) order.
+    pub(crate) const ALL: [PairKind; 7] = [
+        PairKind::Call(MathFn::Exp),
+        PairKind::Call(MathFn::Log),
+        PairKind::Call(MathFn::Tanh),
+        PairKind::Call(MathFn::Sin),
+        PairKind::Call(MathFn::Cos),
+        PairKind::SinCos,
+        PairKind::Call(MathFn::Asinh),
+    ];
+
+    /// The kind of a pairable instruction.
+    fn of(inst: Inst) -> Option<PairKind> {
+        match inst {
+            Inst::Call(g, _) if has_inline(g) => Some(PairKind::Call(g)),
+            Inst::SinCos(_) => Some(PairKind::SinCos),
+            _ => None,
+        }
+    }
+
+    /// True for the kinds a kernel evaluates inline rather than by calling the helper: `exp` and
+    /// `log`. Measured on the tutorial `(M, F)` kernel (4 `exp` pairs, 2 `sincos`, 1 `log`, 1
+    /// `tanh`; interleaved minima against SymPy's C, `examples`-style harness on
+    /// `benches/tutorial_kernel.rs`'s inputs): every kind inline 0.807×, `exp` and `log` inline
+    /// 0.821×, `exp` only 0.830×, none 0.854×; Cranelift time about 4.4, 3.6, 3.4 and 2.6 ms.
+    /// The others' inline code costs more compile time than it saves at run time.
+    fn inline(self) -> bool {
+        matches!(self, PairKind::Call(MathFn::Exp | MathFn::Log))
+    }
+
+    /// The kind of every pairable instruction of `f` (with repeats).
+    pub(crate) fn in_function(f: &Function) -> impl Iterator<Item = PairKind> + '_ {
+        f.insts.iter().filter_map(|&i| PairKind::of(i))
+    }
+
+    /// Whether kernels call this kind's helper (else its code is inline).
+    pub(crate) fn uses_helper(self) -> bool {
+        !self.inline()
+    }
+
+    /// The symbol the kernels import the helper under.
+    pub(crate) fn symbol(self) -> &'static str {
+        match self {
+            PairKind::Call(MathFn::Exp) => "sinew_pair_exp",
+            PairKind::Call(MathFn::Log) => "sinew_pair_log",
+            PairKind::Call(MathFn::Tanh) => "sinew_pair_tanh",
+            PairKind::Call(MathFn::Sin) => "sinew_pair_sin",
+            PairKind::Call(MathFn::Cos) => "sinew_pair_cos",
+            PairKind::Call(MathFn::Asinh) => "sinew_pair_asinh",
+            PairKind::Call(_) => "sinew_pair_none",
+            PairKind::SinCos => "sinew_pair_sincos",
+        }
+    }
+
+    /// The symbol of the helper that calls the library on each lane (for arguments out of the
+    /// inline range), if the kind has one.
+    pub(crate) fn fallback_symbol(self) -> Option<&'static str> {
+        match self {
+            PairKind::Call(MathFn::Sin) => Some("sinew_pair_sin_fallback"),
+            PairKind::Call(MathFn::Cos) => Some("sinew_pair_cos_fallback"),
+            PairKind::SinCos => Some("sinew_pair_sincos_fallback"),
+            PairKind::Call(_) => None,
+        }
+    }
+
+    /// Number of results (two for `sincos`: sine, cosine).
+    fn results(self) -> usize {
+        match self {
+            PairKind::SinCos => 2,
+            PairKind::Call(_) => 1,
+        }
+    }
+
+    /// The library function called for lanes out of the inline range, if any.
+    fn fallback(self) -> Option<Callee> {
+        match self {
+            PairKind::Call(g @ (MathFn::Sin | MathFn::Cos)) => Some(Callee::One(math::symbol(g))),
+            PairKind::SinCos => Some(Callee::SinCos),
+            PairKind::Call(_) => None,
+        }
+    }
+}
+
+/// The signature of a two-lane helper, `fn(x: f64x2, out: *mut f64x2)` under the `preserve_all`
+/// convention: the helper saves every register it writes, so a call clobbers nothing and the
+/// caller keeps its values in registers across it. The results go to `out[0..n]` (16 bytes
+/// each), not to registers: Cranelift's `preserve_all` prologue saves and its epilogue restores
+/// the return registers too, which would undo register results.
+fn helper_signature(module: &JITModule) -> Signature {
+    let mut sig = module.make_signature();
+    sig.call_conv = CallConv::PreserveAll;
+    sig.params.push(AbiParam::new(types::F64X2));
+    sig.params
+        .push(AbiParam::new(module.target_config().pointer_type()));
+    sig
+}
+
+/// Bytes of the result buffer of a helper call (two `f64x2`).
+const HELPER_OUT: u32 = 32;
+
+/// Declares and defines in `module` the two-lane helper of `kind` (named [`PairKind::symbol`]):
+/// the inline two-lane math of [`crate::vmath`] on its argument, exactly what the two-lane kernel
+/// computes inline, as a `preserve_all` function ([`helper_signature`]). Its rare library
+/// fallback (`sin`/`cos` of huge arguments) goes through a second `preserve_all` helper that
+/// calls the library on each lane, so the registers those calls clobber are saved only on that
+/// path, not in the helper's own prologue.
+pub(crate) fn define_pair_helper(
+    module: &mut JITModule,
+    ctx: &mut Context,
+    fctx: &mut FunctionBuilderContext,
+    kind: PairKind,
+    fma: bool,
+) -> Result<Vec<(&'static str, FuncId)>> {
+    let mut ids = Vec::with_capacity(2);
+    let fallback = match (kind.fallback(), kind.fallback_symbol()) {
+        (Some(c), Some(name)) => {
+            let id = helper_function(module, ctx, fctx, name, fma, None, |e, x| e.call(c, &[x]))?;
+            ids.push((name, id));
+            Some(id)
+        }
+        _ => None,
+    };
+    let id = helper_function(
+        module,
+        ctx,
+        fctx,
+        kind.symbol(),
+        fma,
+        fallback,
+        |e, x| match kind {
+            PairKind::Call(g) => e.inline_call(g, x).map(|v| vec![v]),
+            PairKind::SinCos => {
+                let (s, c, big) = e.vm().sincos(x);
+                e.with_fallback(Callee::SinCos, x, big, &[s, c])
+            }
+        },
+    )?;
+    ids.push((kind.symbol(), id));
+    Ok(ids)
+}
+
+/// Defines one helper with [`helper_signature`] whose body `body` emits on two lanes.
+#[allow(clippy::too_many_arguments)]
+fn helper_function(
+    module: &mut JITModule,
+    ctx: &mut Context,
+    fctx: &mut FunctionBuilderContext,
+    name: &str,
+    fma: bool,
+    fallback: Option<FuncId>,
+    body: impl FnOnce(&mut Emitter<'_, '_, '_>, CValue) -> Result<Vec<CValue>>,
+) -> Result<FuncId> {
+    let sig = helper_signature(module);
+    let id = module
+        .declare_function(name, Linkage::Local, &sig)
+        .map_err(codegen_err)?;
+    module.clear_context(ctx);
+    ctx.func.signature = sig;
+    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    {
+        let mut b = FunctionBuilder::new(&mut ctx.func, fctx);
+        let entry = b.create_block();
+        b.append_block_params_for_function_params(entry);
+        b.switch_to_block(entry);
+        b.seal_block(entry);
+        let (x, out) = (b.block_params(entry)[0], b.block_params(entry)[1]);
+        let fallback = fallback.map(|f| (module.declare_func_in_func(f, b.func), out));
+        let ptr = module.target_config().pointer_type();
+        let mut e = Emitter {
+            b: &mut b,
+            module,
+            callees: FxHashMap::default(),
+            ptr,
+            lanes: Lanes::Two,
+            inline_math: true,
+            fma,
+            pair_calls: false,
+            fallback,
+            helper_out: None,
+        };
+        let r = body(&mut e, x)?;
+        for (k, v) in r.into_iter().enumerate() {
+            b.ins()
+                .store(MemFlagsData::trusted(), v, out, 16 * k as i32);
+        }
+        b.ins().return_(&[]);
+        b.finalize(module.target_config());
+    }
+    module.define_function(id, ctx).map_err(|err| match err {
+        cranelift_module::ModuleError::Compilation(c) => JitError::Codegen(format!("{c:?}")),
+        other => codegen_err(other),
+    })?;
+    module.clear_context(ctx);
+    Ok(id)
 }
 
 /// How a function is cut into chunks.
@@ -154,6 +365,8 @@ pub(crate) fn define(
             inline_math: mode.inline_math,
             fma: mode.fma,
             pair_calls: mode.pair_calls && mode.lanes == Lanes::One && !mode.inline_math,
+            fallback: None,
+            helper_out: None,
         };
         e.body(f, plan, c)?;
         b.finalize(module.target_config());
@@ -175,6 +388,11 @@ struct Emitter<'a, 'b, 'm> {
     inline_math: bool,
     fma: bool,
     pair_calls: bool,
+    /// In a two-lane helper: the `preserve_all` helper that calls the library per lane for
+    /// [`Emitter::with_fallback`] (instead of calling it directly).
+    fallback: Option<(FuncRef, CValue)>,
+    /// The stack slot paired calls' helpers write their results to (created on first use).
+    helper_out: Option<StackSlot>,
 }
 
 type CValue = cranelift_codegen::ir::Value;
@@ -212,6 +430,16 @@ impl<'b> Emitter<'_, 'b, '_> {
             Callee::One(n) => (n, 1, 1),
             Callee::Two(n) => (n, 2, 1),
             Callee::SinCos => (math::SINCOS, 1, 2),
+            Callee::Helper(name) => {
+                let sig = helper_signature(self.module);
+                let id = self
+                    .module
+                    .declare_function(name, Linkage::Import, &sig)
+                    .map_err(codegen_err)?;
+                let r = self.module.declare_func_in_func(id, self.b.func);
+                self.callees.insert(c, r);
+                return Ok(r);
+            }
         };
         for _ in 0..nargs {
             sig.params.push(AbiParam::new(types::F64));
@@ -304,7 +532,16 @@ impl<'b> Emitter<'_, 'b, '_> {
         self.b.set_cold_block(slow);
         self.b.switch_to_block(slow);
         self.b.seal_block(slow);
-        let called = self.call(c, &[x])?;
+        let called = match self.fallback {
+            Some((r, out)) => {
+                self.b.ins().call(r, &[x, out]);
+                let flags = MemFlagsData::trusted();
+                (0..inline.len())
+                    .map(|k| self.b.ins().load(types::F64X2, flags, out, 16 * k as i32))
+                    .collect()
+            }
+            None => self.call(c, &[x])?,
+        };
         let mut slow_args = Vec::with_capacity(inline.len());
         for (&r, &v) in called.iter().zip(inline) {
             let r = match self.lanes {
@@ -319,33 +556,70 @@ impl<'b> Emitter<'_, 'b, '_> {
         Ok(params)
     }
 
-    /// One two-lane inline evaluation of two scalar calls of the kind of `inst`
-    /// ([`pair_key`](crate::passes::pair_key)), with arguments `a` and `b`: the results as
-    /// `(for a, for b)`, one pair per result (`[sin, cos]` for a `sincos`). The lanes are independent, so each result is what the two-lane kernel computes
-    /// for that argument.
+    /// One two-lane evaluation of two scalar calls of the kind of `inst`
+    /// ([`pair_key`](crate::passes::pair_key)), with arguments `a` and `b`, inline
+    /// ([`PairKind::inline`]) or by a call of the kind's `preserve_all` helper
+    /// ([`define_pair_helper`]): the results as `(for a, for b)`, one pair per result
+    /// (`[sin, cos]` for a `sincos`). The lanes are independent and the helper runs the same
+    /// code, so each result is what the two-lane kernel computes for that argument.
     fn paired(&mut self, inst: Inst, a: CValue, b: CValue) -> Result<Vec<(CValue, CValue)>> {
+        let kind = PairKind::of(inst).ok_or_else(|| codegen_err("only calls pair"))?;
         let x = self.b.ins().scalar_to_vector(types::F64X2, a);
         let x = self.b.ins().insertlane(x, b, 1);
-        let saved = self.lanes;
-        self.lanes = Lanes::Two;
-        let r = match inst {
-            Inst::Call(g, _) => self.inline_call(g, x).map(|v| vec![v]),
-            Inst::SinCos(_) => {
-                let (s, c, big) = self.vm().sincos(x);
-                self.with_fallback(Callee::SinCos, x, big, &[s, c])
+        if kind.inline() {
+            let saved = (self.lanes, self.fallback);
+            self.lanes = Lanes::Two;
+            if let Some(name) = kind.fallback_symbol() {
+                let f = self.callee(Callee::Helper(name))?;
+                let out = self.helper_out();
+                self.fallback = Some((f, out));
             }
-            _ => Err(codegen_err("only calls pair")),
-        };
-        self.lanes = saved;
-        Ok(r?
-            .into_iter()
-            .map(|v| {
+            let r = match inst {
+                Inst::Call(g, _) => self.inline_call(g, x).map(|v| vec![v]),
+                Inst::SinCos(_) => {
+                    let (s, c, big) = self.vm().sincos(x);
+                    self.with_fallback(Callee::SinCos, x, big, &[s, c])
+                }
+                _ => Err(codegen_err("only calls pair")),
+            };
+            (self.lanes, self.fallback) = saved;
+            return Ok(r?
+                .into_iter()
+                .map(|v| {
+                    (
+                        self.b.ins().extractlane(v, 0),
+                        self.b.ins().extractlane(v, 1),
+                    )
+                })
+                .collect());
+        }
+        let r = self.callee(Callee::Helper(kind.symbol()))?;
+        let out = self.helper_out();
+        self.b.ins().call(r, &[x, out]);
+        Ok((0..kind.results() as i32)
+            .map(|k| {
+                let flags = MemFlagsData::trusted();
                 (
-                    self.b.ins().extractlane(v, 0),
-                    self.b.ins().extractlane(v, 1),
+                    self.b.ins().load(types::F64, flags, out, 16 * k),
+                    self.b.ins().load(types::F64, flags, out, 16 * k + 8),
                 )
             })
             .collect())
+    }
+
+    /// The address of the buffer helpers write their results to ([`helper_signature`]): a stack
+    /// slot of this function, created on first use.
+    fn helper_out(&mut self) -> CValue {
+        let slot = match self.helper_out {
+            Some(slot) => slot,
+            None => {
+                let data = StackSlotData::new(StackSlotKind::ExplicitSlot, HELPER_OUT, 4);
+                let slot = self.b.create_sized_stack_slot(data);
+                self.helper_out = Some(slot);
+                slot
+            }
+        };
+        self.b.ins().stack_addr(self.ptr, slot, 0)
     }
 
     /// A constant: `f64const`, or for two lanes a 128-bit constant-pool load (which instructions

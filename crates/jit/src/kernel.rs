@@ -14,7 +14,7 @@ use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{FuncId, Module, default_libcall_names};
 use sinew_sym::Arena;
 
-use crate::codegen::{Lanes, Mode, Plan, codegen_err, define, plan};
+use crate::codegen::{Lanes, Mode, PairKind, Plan, codegen_err, define, define_pair_helper, plan};
 use crate::error::{JitError, Result};
 use crate::interp::check_arrays;
 use crate::ir::{ArrayDecl, Function, Ir};
@@ -57,8 +57,10 @@ pub struct CompileOptions {
     /// what pays (two calls for the price of one).
     pub inline_math: bool,
     /// Evaluate pairs of independent `exp`, `log`, `tanh`, `asinh`, `sin`, `cos` or `sincos` calls of the
-    /// scalar variant as one two-lane inline evaluation each (default true; no effect with
-    /// [`inline_math`](Self::inline_math)). Paired results are within 2 ulp of Rust's `f64`
+    /// scalar variant as one two-lane evaluation each (default true; no effect with
+    /// [`inline_math`](Self::inline_math)): inline for `exp` and `log`, for the other kinds a
+    /// call of a two-lane helper that clobbers no register (compiled once per process, on the
+    /// first kernel that needs it). Paired results are within 2 ulp of Rust's `f64`
     /// functions, as inline ones are; with this off the scalar variant is bit-identical to
     /// [`Ir::eval`] and [`emit_c`](crate::emit_c).
     pub pair_calls: bool,
@@ -148,6 +150,42 @@ fn has_fma(isa: &OwnedTargetIsa) -> bool {
         .any(|f| f.name == "has_fma" && f.as_bool() == Some(true))
 }
 
+/// The symbols and addresses of the two-lane helper of `kind` (and of its library fallback, if
+/// it has one) that paired calls go to ([`CompileOptions::pair_calls`]), compiled once per process
+/// on first use and never freed.
+fn pair_helpers(kind: PairKind) -> Result<&'static [(&'static str, usize)]> {
+    type Helpers = OnceLock<std::result::Result<Vec<(&'static str, usize)>, String>>;
+    static HELPERS: [Helpers; PairKind::ALL.len()] = [const { OnceLock::new() }; 7];
+    let k = PairKind::ALL.iter().position(|&p| p == kind).unwrap_or(0);
+    HELPERS[k]
+        .get_or_init(|| compile_pair_helpers(kind).map_err(|e| e.to_string()))
+        .as_deref()
+        .map_err(|e| JitError::Codegen(e.clone()))
+}
+
+/// Compiles `kind`'s helpers into a module of their own, which it leaks (the helpers serve every
+/// kernel of the process).
+fn compile_pair_helpers(kind: PairKind) -> Result<Vec<(&'static str, usize)>> {
+    let isa = isa(cfg!(debug_assertions))?;
+    let fma = has_fma(&isa);
+    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
+    for (name, p) in math::symbols() {
+        jb.symbol(name, p);
+    }
+    let mut module = JITModule::new(jb);
+    let mut ctx = module.make_context();
+    let mut fctx = FunctionBuilderContext::new();
+    let ids = define_pair_helper(&mut module, &mut ctx, &mut fctx, kind, fma)?;
+    module.finalize_definitions().map_err(codegen_err)?;
+    let helpers = ids
+        .iter()
+        .map(|&(name, id)| (name, module.get_finalized_function(id) as usize))
+        .collect();
+    // Never freed: kernels compiled later call into this module's code.
+    std::mem::forget(module);
+    Ok(helpers)
+}
+
 impl Kernel {
     /// Lowers `spec` (default [`LowerOptions`](crate::LowerOptions)) and compiles it (default
     /// [`CompileOptions`]).
@@ -162,6 +200,21 @@ impl Kernel {
         let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
         for (name, p) in math::symbols() {
             jb.symbol(name, p);
+        }
+        if options.pair_calls && !options.inline_math {
+            let mut kinds: Vec<PairKind> = PairKind::in_function(&ir.prelude)
+                .chain(PairKind::in_function(&ir.main))
+                .collect();
+            kinds.sort_by_key(|k| PairKind::ALL.iter().position(|p| p == k));
+            kinds.dedup();
+            // Inline kinds still call their fallback helper (none of them has one today).
+            for kind in kinds {
+                if kind.uses_helper() || kind.fallback_symbol().is_some() {
+                    for &(name, p) in pair_helpers(kind)? {
+                        jb.symbol(name, p as *const u8);
+                    }
+                }
+            }
         }
         let mut module = JITModule::new(jb);
         let mut ctx = module.make_context();

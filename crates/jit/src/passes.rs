@@ -319,7 +319,7 @@ fn group_len(inst: &Inst) -> usize {
 const PAIR_WINDOW: usize = 4096;
 
 /// Makes calls of the same kind ([`pair_key`]) adjacent in pairs, so that the scalar code
-/// generator can evaluate both in one two-lane inline evaluation instead of two library calls.
+/// generator can evaluate both in one two-lane evaluation instead of two library calls.
 /// Each unpaired call `c` takes as partner the next call of its kind (within [`PAIR_WINDOW`]) that
 /// does not depend on it; `c` moves down next to its partner, together with the values between
 /// them that depend on `c` (which move right after the pair), so the order stays topological.
