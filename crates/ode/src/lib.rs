@@ -162,77 +162,78 @@
 //! OREGO, POLLU), exact Jacobians, the default
 //! [`ToleranceMode::Calibrated`].
 //! Measured in one session, side by side, on the project's 2-core Xeon VM
-//! (`uptime` load average 1.9 at the start of the Rust run, 2.4 at the end
-//! of the SciPy run; another engineer's build ran alongside), 2026-12-13:
-//! times by `cargo bench -p sinew-ode --bench work_precision` (criterion,
-//! median of 10 samples), immediately followed by SciPy 1.17.1 figures
-//! from `python3 crates/ode/benches/scipy_reference.py` (best of 3, exact
-//! Jacobians, same tolerances). The last column is SciPy Radau's time
-//! divided by ours (the target is at least 20). Under this shared load
-//! single timings vary by 10–20% between runs.
+//! (`uptime` load average 1.4 at the start of the Rust run, 1.1 at the end
+//! of the SciPy run), 2026-12-13: times by `cargo bench -p sinew-ode
+//! --bench work_precision` (criterion, median of 10 samples), immediately
+//! followed by SciPy 1.17.1 figures from `python3
+//! crates/ode/benches/scipy_reference.py` (best of 3, exact Jacobians, same
+//! tolerances). The last column is SciPy Radau's time divided by ours (the
+//! target is at least 20). Single timings vary by 10–30% between runs on
+//! this shared machine, SciPy's as much as ours.
 //!
 //! | problem | method | rtol | scd | steps | nfev | njev | nlu | time | SciPy Radau time / time |
 //! |---|---|---|---|---|---|---|---|---|---|
-//! | HIRES | Radau5 | 1e-6 | 7.95 | 340 | 2886 | 183 | 428 | 1.11 ms | 45 |
-//! | HIRES | Radau5 | 1e-8 | 10.47 | 1083 | 8495 | 367 | 944 | 3.31 ms | 45 |
-//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 2.78 ms | 18 |
-//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 8.49 ms | 17 |
-//! | HIRES | Bdf | 1e-6 | 8.67 | 1356 | 4152 | 48 | 280 | 1.54 ms | 33 |
-//! | HIRES | Bdf | 1e-8 | 11.23 | 3999 | 9345 | 7 | 679 | 4.63 ms | 32 |
-//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 50.3 ms | |
-//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 147.7 ms | |
-//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 40.3 ms | |
-//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 80.9 ms | |
-//! | ROBER | Radau5 | 1e-6 | 10.42 | 905 | 6793 | 438 | 938 | 793 µs | 134 |
-//! | ROBER | Radau5 | 1e-8 | 12.37 | 2876 | 21571 | 783 | 1812 | 1.94 ms | 163 |
-//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 818 µs | 130 |
-//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.71 ms | 117 |
-//! | ROBER | Bdf | 1e-6 | 8.46 | 3532 | 11345 | 34 | 629 | 1.78 ms | 60 |
-//! | ROBER | Bdf | 1e-8 | 10.88 | 10026 | 24274 | 11 | 1688 | 4.14 ms | 77 |
-//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 106.2 ms | |
-//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 316.5 ms | |
-//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 105.5 ms | |
-//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 207.5 ms | |
-//! | VDPOL | Radau5 | 1e-6 | 9.87 | 1538 | 11892 | 528 | 2370 | 1.14 ms | 148 |
-//! | VDPOL | Radau5 | 1e-8 | 12.15 | 4913 | 37038 | 959 | 7338 | 3.39 ms | 156 |
-//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 2.36 ms | 72 |
-//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 8.55 ms | 62 |
-//! | VDPOL | Bdf | 1e-6 | 8.84 | 5876 | 18632 | 104 | 1100 | 2.31 ms | 73 |
-//! | VDPOL | Bdf | 1e-8 | 11.47 | 17192 | 38425 | 17 | 2898 | 6.24 ms | 85 |
-//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 169.5 ms | |
-//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 527.8 ms | |
-//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 136.0 ms | |
-//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 323.8 ms | |
-//! | OREGO | Radau5 | 1e-6 | 8.48 | 1620 | 13176 | 822 | 2418 | 1.36 ms | 145 |
-//! | OREGO | Radau5 | 1e-8 | 10.94 | 5157 | 39423 | 1366 | 6570 | 3.73 ms | 152 |
-//! | OREGO | Rodas5P | 1e-6 | 9.63 | 4214 | 37956 | 4214 | 4218 | 2.45 ms | 81 |
-//! | OREGO | Rodas5P | 1e-8 | 11.74 | 13585 | 122337 | 13585 | 13595 | 7.79 ms | 73 |
-//! | OREGO | Bdf | 1e-6 | 7.47 | 6157 | 19127 | 183 | 1221 | 2.66 ms | 74 |
-//! | OREGO | Bdf | 1e-8 | 9.96 | 18233 | 42256 | 44 | 3093 | 6.42 ms | 88 |
-//! | OREGO | SciPy Radau | 1e-6 | 7.25 | | 8648 | 309 | 870 | 197.7 ms | |
-//! | OREGO | SciPy Radau | 1e-8 | 9.81 | | 24260 | 681 | 1648 | 566.3 ms | |
-//! | OREGO | SciPy BDF | 1e-6 | 4.14 | | 3947 | 123 | 338 | 143.6 ms | |
-//! | OREGO | SciPy BDF | 1e-8 | 5.80 | | 8721 | 145 | 620 | 347.3 ms | |
-//! | POLLU | Radau5 | 1e-6 | 7.67 | 41 | 322 | 26 | 70 | 457 µs | 87 |
-//! | POLLU | Radau5 | 1e-8 | 11.25 | 118 | 852 | 32 | 100 | 818 µs | 101 |
-//! | POLLU | Rodas5P | 1e-6 | 9.49 | 61 | 551 | 61 | 61 | 346 µs | 115 |
-//! | POLLU | Rodas5P | 1e-8 | 11.87 | 173 | 1559 | 173 | 173 | 1.01 ms | 82 |
-//! | POLLU | Bdf | 1e-6 | 9.02 | 263 | 643 | 7 | 59 | 538 µs | 74 |
-//! | POLLU | Bdf | 1e-8 | 11.46 | 726 | 1489 | 3 | 132 | 1.31 ms | 63 |
-//! | POLLU | SciPy Radau | 1e-6 | 7.30 | | 276 | 12 | 60 | 39.9 ms | |
-//! | POLLU | SciPy Radau | 1e-8 | 9.48 | | 581 | 17 | 82 | 82.4 ms | |
-//! | POLLU | SciPy BDF | 1e-6 | 5.96 | | 173 | 7 | 26 | 27.9 ms | |
-//! | POLLU | SciPy BDF | 1e-8 | 7.71 | | 340 | 7 | 36 | 55.7 ms | |
+//! | HIRES | Radau5 | 1e-6 | 7.95 | 340 | 2886 | 183 | 428 | 559 µs | 88 |
+//! | HIRES | Radau5 | 1e-8 | 10.47 | 1083 | 8495 | 367 | 944 | 1.61 ms | 84 |
+//! | HIRES | Rodas5P | 1e-6 | 10.11 | 1503 | 13550 | 1503 | 1506 | 1.54 ms | 32 |
+//! | HIRES | Rodas5P | 1e-8 | 11.80 | 5304 | 47766 | 5304 | 5308 | 5.56 ms | 24 |
+//! | HIRES | Bdf | 1e-6 | 8.67 | 1356 | 4152 | 48 | 280 | 1.07 ms | 46 |
+//! | HIRES | Bdf | 1e-8 | 11.23 | 3999 | 9345 | 7 | 679 | 2.66 ms | 51 |
+//! | HIRES | SciPy Radau | 1e-6 | 7.16 | | 1931 | 75 | 232 | 48.9 ms | |
+//! | HIRES | SciPy Radau | 1e-8 | 9.30 | | 5329 | 174 | 426 | 135.9 ms | |
+//! | HIRES | SciPy BDF | 1e-6 | 5.07 | | 911 | 25 | 85 | 36.8 ms | |
+//! | HIRES | SciPy BDF | 1e-8 | 7.12 | | 1981 | 32 | 147 | 73.9 ms | |
+//! | ROBER | Radau5 | 1e-6 | 10.42 | 905 | 6793 | 438 | 938 | 595 µs | 166 |
+//! | ROBER | Radau5 | 1e-8 | 12.37 | 2876 | 21571 | 783 | 1812 | 1.9 ms | 163 |
+//! | ROBER | Rodas5P | 1e-6 | 9.38 | 1276 | 11507 | 1276 | 1279 | 642 µs | 154 |
+//! | ROBER | Rodas5P | 1e-8 | 11.33 | 4866 | 43929 | 4866 | 4885 | 2.61 ms | 118 |
+//! | ROBER | Bdf | 1e-6 | 8.46 | 3532 | 11345 | 34 | 629 | 1.5 ms | 66 |
+//! | ROBER | Bdf | 1e-8 | 10.88 | 10026 | 24274 | 11 | 1688 | 3.33 ms | 93 |
+//! | ROBER | SciPy Radau | 1e-6 | 7.70 | | 4232 | 132 | 506 | 98.8 ms | |
+//! | ROBER | SciPy Radau | 1e-8 | 10.22 | | 12817 | 357 | 974 | 309.3 ms | |
+//! | ROBER | SciPy BDF | 1e-6 | 5.25 | | 2534 | 22 | 174 | 89.0 ms | |
+//! | ROBER | SciPy BDF | 1e-8 | 6.89 | | 5348 | 26 | 320 | 182.0 ms | |
+//! | VDPOL | Radau5 | 1e-6 | 9.87 | 1538 | 11892 | 528 | 2370 | 817 µs | 200 |
+//! | VDPOL | Radau5 | 1e-8 | 12.15 | 4913 | 37038 | 959 | 7338 | 2.96 ms | 164 |
+//! | VDPOL | Rodas5P | 1e-6 | 9.25 | 3667 | 33096 | 3667 | 3680 | 1.79 ms | 91 |
+//! | VDPOL | Rodas5P | 1e-8 | 11.24 | 13334 | 120092 | 13334 | 13346 | 7.22 ms | 67 |
+//! | VDPOL | Bdf | 1e-6 | 8.84 | 5876 | 18632 | 104 | 1100 | 2.33 ms | 70 |
+//! | VDPOL | Bdf | 1e-8 | 11.47 | 17192 | 38425 | 17 | 2898 | 5.29 ms | 92 |
+//! | VDPOL | SciPy Radau | 1e-6 | 8.52 | | 7336 | 207 | 602 | 163.5 ms | |
+//! | VDPOL | SciPy Radau | 1e-8 | 10.98 | | 21934 | 523 | 1304 | 485.3 ms | |
+//! | VDPOL | SciPy BDF | 1e-6 | 5.12 | | 3775 | 79 | 281 | 129.9 ms | |
+//! | VDPOL | SciPy BDF | 1e-8 | 7.05 | | 8272 | 87 | 543 | 288.9 ms | |
+//! | OREGO | Radau5 | 1e-6 | 8.48 | 1620 | 13176 | 822 | 2418 | 1.42 ms | 161 |
+//! | OREGO | Radau5 | 1e-8 | 10.94 | 5157 | 39423 | 1366 | 6570 | 3.47 ms | 163 |
+//! | OREGO | Rodas5P | 1e-6 | 9.63 | 4214 | 37956 | 4214 | 4218 | 2.38 ms | 96 |
+//! | OREGO | Rodas5P | 1e-8 | 11.74 | 13585 | 122337 | 13585 | 13595 | 7.12 ms | 79 |
+//! | OREGO | Bdf | 1e-6 | 7.47 | 6157 | 19127 | 183 | 1221 | 2.8 ms | 81 |
+//! | OREGO | Bdf | 1e-8 | 9.96 | 18233 | 42256 | 44 | 3093 | 7.21 ms | 78 |
+//! | OREGO | SciPy Radau | 1e-6 | 7.25 | | 8648 | 309 | 870 | 228.0 ms | |
+//! | OREGO | SciPy Radau | 1e-8 | 9.81 | | 24260 | 681 | 1648 | 564.4 ms | |
+//! | OREGO | SciPy BDF | 1e-6 | 4.14 | | 3947 | 123 | 338 | 142.6 ms | |
+//! | OREGO | SciPy BDF | 1e-8 | 5.80 | | 8721 | 145 | 620 | 316.7 ms | |
+//! | POLLU | Radau5 | 1e-6 | 7.67 | 41 | 322 | 26 | 70 | 612 µs | 64 |
+//! | POLLU | Radau5 | 1e-8 | 11.25 | 118 | 852 | 32 | 100 | 951 µs | 92 |
+//! | POLLU | Rodas5P | 1e-6 | 9.49 | 61 | 551 | 61 | 61 | 339 µs | 115 |
+//! | POLLU | Rodas5P | 1e-8 | 11.87 | 173 | 1559 | 173 | 173 | 978 µs | 89 |
+//! | POLLU | Bdf | 1e-6 | 9.02 | 263 | 643 | 7 | 59 | 534 µs | 73 |
+//! | POLLU | Bdf | 1e-8 | 11.46 | 726 | 1489 | 3 | 132 | 1.27 ms | 69 |
+//! | POLLU | SciPy Radau | 1e-6 | 7.30 | | 276 | 12 | 60 | 38.9 ms | |
+//! | POLLU | SciPy Radau | 1e-8 | 9.48 | | 581 | 17 | 82 | 87.4 ms | |
+//! | POLLU | SciPy BDF | 1e-6 | 5.96 | | 173 | 7 | 26 | 28.3 ms | |
+//! | POLLU | SciPy BDF | 1e-8 | 7.71 | | 340 | 7 | 36 | 53.3 ms | |
 //!
 //! Against the target (at equal rtol at least SciPy Radau's digits
-//! in at most 1/20 of its time) all three stiff methods now hold in all six
-//! cases. **RADAU5**: 0.4–2.5 digits above SciPy, 103–334x faster.
-//! **Rodas5P**: its factor `1e-3` is set by VDPOL, where it leads by
-//! 0.3–0.7 digit (elsewhere 1.1–3 digits above SciPy); 79–239x faster on
-//! ROBER and VDPOL, 30x and 31x on HIRES, where it takes 1503 and 5304
-//! steps with a Jacobian and an LU each. **BDF**: 0.3–1.9 digits above
-//! SciPy Radau, 46–115x faster, with the calibrated `rtol' = 0.1 rtol^1.5`
-//! ([`ToleranceMode::factor_at`]).
+//! in at most 1/20 of its time) all three stiff methods hold in all ten
+//! cases. **RADAU5**: 0.37–2.7 digits above SciPy, 64–200x faster; its
+//! factor `0.1` is set by POLLU at `1e-6` (34 steps at `0.3`, 0.9 digit
+//! short). **Rodas5P**: its factor `1e-3` is set by VDPOL, where it leads
+//! by 0.3–0.7 digit (elsewhere 1.1–3 digits above SciPy); 67–154x faster
+//! except on HIRES (32x and 24x), where it takes 1503 and 5304 steps with
+//! a Jacobian and an LU each. **BDF**: 0.15–2.0 digits above SciPy Radau
+//! (the least on OREGO at `1e-8`), 46–93x faster, with the calibrated
+//! `rtol' = 0.1 rtol^1.5` ([`ToleranceMode::factor_at`]).
 //!
 //! BDF had been 0.6–2.2 digits short, for a reason that is a property of
 //! SciPy's code, not of the method: SciPy's `BDF` takes the step it
