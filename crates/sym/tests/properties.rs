@@ -166,7 +166,18 @@ fn direct(r: &Recipe, x: &[f64; NVARS]) -> (f64, f64) {
         }
         Recipe::Atan2(a, b) => {
             let ((va, ma), (vb, mb)) = (direct(a, x), direct(b, x));
-            (va.atan2(vb), 4.0 * (1.0 + ma + mb))
+            // atan2 jumps by 2π across y = 0 for x < 0 and depends on the direction at the origin:
+            // where y is within its rounding of 0 there, the sign of a zero decides (0·x folds to +0
+            // in the canonical form, IEEE gives -0 for 0·(negative)), so the value is not
+            // determined by the tolerance argument: infinite magnitude, and the cases skip it.
+            let tiny = |v: f64, m: f64| v.abs() <= 1e-11 * (1.0 + m);
+            let on_cut = tiny(va, ma) && (vb < 0.0 || tiny(vb, mb));
+            let mag = if on_cut {
+                f64::INFINITY
+            } else {
+                4.0 * (1.0 + ma + mb)
+            };
+            (va.atan2(vb), mag)
         }
         Recipe::MinMax(m, i, j) => {
             let f = if *m { Func2::Min } else { Func2::Max };
@@ -270,23 +281,29 @@ proptest! {
         prop_assert_eq!(ar.len(), n);
     }
 
-    /// ∂e/∂v against a central difference of the interpreter. With h = 1e-5 the truncation error is
-    /// O(h² f''') and the rounding error O(ε·|f|/h) ≈ 1e-11·|f|; 1e-6 relative to (1 + |f| + |f'|)
-    /// covers both for these smooth, bounded-curvature expressions.
+    /// ∂e/∂v against central differences of the interpreter, Richardson-extrapolated from steps
+    /// h = 1e-5 and h/2 (truncation O(h⁴ f⁽⁵⁾)). The rounding error is O(ε·|f|/h) ≈ 1e-11·|f|, so
+    /// 1e-6 relative to (1 + |f| + |f'|) covers it; where the curvature is large (atan2 near the
+    /// origin, 1/x near 0) the truncation error is not small, and the difference of the two
+    /// central differences, which estimates it, is added to the tolerance.
     #[test]
     fn derivatives_match_finite_differences(r in recipe(true), x in point(), k in 0..NVARS) {
         let (ar, vars) = setup();
         let e = build(&ar, &r, &vars);
         let de = ar.diff(e, vars[k]).unwrap();
-        let h = 1e-5;
-        let (mut xp, mut xm) = (x, x);
-        xp[k] += h;
-        xm[k] -= h;
-        let fd = (eval_at(&ar, e, &vars, &xp) - eval_at(&ar, e, &vars, &xm)) / (2.0 * h);
+        let central = |h: f64| {
+            let (mut xp, mut xm) = (x, x);
+            xp[k] += h;
+            xm[k] -= h;
+            (eval_at(&ar, e, &vars, &xp) - eval_at(&ar, e, &vars, &xm)) / (2.0 * h)
+        };
+        let (fd1, fd2) = (central(1e-5), central(0.5e-5));
+        let fd = (4.0 * fd2 - fd1) / 3.0;
         let got = eval_at(&ar, de, &vars, &x);
         let f = eval_at(&ar, e, &vars, &x);
         prop_assume!(fd.is_finite() && got.is_finite() && f.abs() < 1e6 && got.abs() < 1e6);
-        prop_assert!((got - fd).abs() <= 1e-6 * (1.0 + f.abs() + got.abs()), "d/d{k}: {got} vs fd {fd}: {}", ar.display(e));
+        let tol = 1e-6 * (1.0 + f.abs() + got.abs()) + (fd1 - fd2).abs();
+        prop_assert!((got - fd).abs() <= tol, "d/d{k}: {got} vs fd {fd} ({fd1}, {fd2}): {}", ar.display(e));
     }
 
     /// Substituting an expression for an atom, then evaluating, equals evaluating with the atom bound
