@@ -107,7 +107,7 @@ pub fn n_link_pendulum_on_cart(
 
 /// The mechanics of SymPy's ["Biomechanical Model Example"] (an arm pressing a lever), built line
 /// by line as the tutorial builds it, without its muscles and before Kane's method: the one
-/// definition that the muscle model of `sinew-bio`'s tutorial, this crate's `arm_lever` example and
+/// definition that the muscle model of `sinew-bio`'s tutorial, this crate's `arm_lever_mechanics` example and
 /// the mechanics tests share.
 ///
 /// ["Biomechanical Model Example"]: https://docs.sympy.org/latest/tutorials/physics/biomechanics/biomechanical-model-example.html

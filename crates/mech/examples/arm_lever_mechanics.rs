@@ -4,7 +4,7 @@
 //! constraints, the lever's spring and damper, gravity on the arm.
 //!
 //! ```text
-//! cargo run --release -p sinew-mech --example arm_lever
+//! cargo run --release -p sinew-mech --example arm_lever_mechanics
 //! ```
 //!
 //! Prints the tutorial's 4×4 `kane.mass_matrix` at its initial state (the printout

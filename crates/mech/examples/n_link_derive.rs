@@ -2,7 +2,7 @@
 //! of `mass_matrix_full` and `forcing_full`.
 //!
 //! ```text
-//! cargo run --release -p sinew-mech --example n_link_pendulum -- 25
+//! cargo run --release -p sinew-mech --example n_link_derive -- 25
 //! ```
 //!
 //! Prints a few human-readable lines, then one JSON line last:
