@@ -226,6 +226,32 @@ pub(crate) fn define_pair_helper(
     Ok(ids)
 }
 
+/// Declares the local function `name` with `sig` in `module` and readies `ctx` to build its body.
+fn begin_function(
+    module: &mut JITModule,
+    ctx: &mut Context,
+    name: &str,
+    sig: Signature,
+) -> Result<FuncId> {
+    let id = module
+        .declare_function(name, Linkage::Local, &sig)
+        .map_err(codegen_err)?;
+    module.clear_context(ctx);
+    ctx.func.signature = sig;
+    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    Ok(id)
+}
+
+/// Compiles the body built in `ctx` as function `id` of `module`, then clears `ctx`.
+fn finish_function(module: &mut JITModule, ctx: &mut Context, id: FuncId) -> Result<()> {
+    module.define_function(id, ctx).map_err(|err| match err {
+        cranelift_module::ModuleError::Compilation(c) => JitError::Codegen(format!("{c:?}")),
+        other => codegen_err(other),
+    })?;
+    module.clear_context(ctx);
+    Ok(())
+}
+
 /// Defines one helper with [`helper_signature`] whose body `body` emits on two lanes.
 #[allow(clippy::too_many_arguments)]
 fn helper_function(
@@ -238,12 +264,7 @@ fn helper_function(
     body: impl FnOnce(&mut Emitter<'_, '_, '_>, CValue) -> Result<Vec<CValue>>,
 ) -> Result<FuncId> {
     let sig = helper_signature(module);
-    let id = module
-        .declare_function(name, Linkage::Local, &sig)
-        .map_err(codegen_err)?;
-    module.clear_context(ctx);
-    ctx.func.signature = sig;
-    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    let id = begin_function(module, ctx, name, sig)?;
     {
         let mut b = FunctionBuilder::new(&mut ctx.func, fctx);
         let entry = b.create_block();
@@ -273,11 +294,7 @@ fn helper_function(
         b.ins().return_(&[]);
         b.finalize(module.target_config());
     }
-    module.define_function(id, ctx).map_err(|err| match err {
-        cranelift_module::ModuleError::Compilation(c) => JitError::Codegen(format!("{c:?}")),
-        other => codegen_err(other),
-    })?;
-    module.clear_context(ctx);
+    finish_function(module, ctx, id)?;
     Ok(id)
 }
 
@@ -348,12 +365,7 @@ pub(crate) fn define(
     for _ in 0..3 {
         sig.params.push(AbiParam::new(ptr));
     }
-    let id = module
-        .declare_function(symbol, Linkage::Local, &sig)
-        .map_err(codegen_err)?;
-    module.clear_context(ctx);
-    ctx.func.signature = sig;
-    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    let id = begin_function(module, ctx, symbol, sig)?;
     {
         let mut b = FunctionBuilder::new(&mut ctx.func, fctx);
         let mut e = Emitter {
@@ -371,11 +383,7 @@ pub(crate) fn define(
         e.body(f, plan, c)?;
         b.finalize(module.target_config());
     }
-    module.define_function(id, ctx).map_err(|err| match err {
-        cranelift_module::ModuleError::Compilation(c) => JitError::Codegen(format!("{c:?}")),
-        other => codegen_err(other),
-    })?;
-    module.clear_context(ctx);
+    finish_function(module, ctx, id)?;
     Ok(id)
 }
 

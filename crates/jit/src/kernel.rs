@@ -116,6 +116,15 @@ impl Drop for Compiled {
     }
 }
 
+/// A JIT builder for `isa` that resolves the math library's symbols ([`math::symbols`]).
+fn math_builder(isa: OwnedTargetIsa) -> JITBuilder {
+    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
+    for (name, p) in math::symbols() {
+        jb.symbol(name, p);
+    }
+    jb
+}
+
 fn isa(verifier: bool) -> Result<OwnedTargetIsa> {
     static ISAS: [OnceLock<std::result::Result<OwnedTargetIsa, String>>; 2] =
         [OnceLock::new(), OnceLock::new()];
@@ -168,11 +177,7 @@ fn pair_helpers(kind: PairKind) -> Result<&'static [(&'static str, usize)]> {
 fn compile_pair_helpers(kind: PairKind) -> Result<Vec<(&'static str, usize)>> {
     let isa = isa(cfg!(debug_assertions))?;
     let fma = has_fma(&isa);
-    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
-    for (name, p) in math::symbols() {
-        jb.symbol(name, p);
-    }
-    let mut module = JITModule::new(jb);
+    let mut module = JITModule::new(math_builder(isa));
     let mut ctx = module.make_context();
     let mut fctx = FunctionBuilderContext::new();
     let ids = define_pair_helper(&mut module, &mut ctx, &mut fctx, kind, fma)?;
@@ -197,10 +202,7 @@ impl Kernel {
     pub fn from_ir(ir: Ir, options: &CompileOptions) -> Result<Kernel> {
         let isa = isa(options.verifier)?;
         let fma = has_fma(&isa);
-        let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
-        for (name, p) in math::symbols() {
-            jb.symbol(name, p);
-        }
+        let mut jb = math_builder(isa);
         if options.pair_calls && !options.inline_math {
             let mut kinds: Vec<PairKind> = PairKind::in_function(&ir.prelude)
                 .chain(PairKind::in_function(&ir.main))
