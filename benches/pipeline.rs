@@ -128,6 +128,7 @@ fn pipeline(c: &mut Criterion) {
     };
     for (name, method) in [
         ("dopri5", Method::Dopri5),
+        ("tsit5", Method::Tsit5),
         ("dop853", Method::Dop853),
         ("radau5", Method::Radau5),
         ("rodas5p", Method::Rodas5P),

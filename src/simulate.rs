@@ -33,9 +33,10 @@ pub struct SimOptions {
 impl Default for SimOptions {
     /// DOPRI5 at `rtol = 1e-6`, `atol = 1e-8`. Measured on the tutorial's `biceps_pulse` against
     /// the tight reference (`sinew simulate --method M --rtol R`): DOPRI5 1e-6 → error 1.0e-6 with
-    /// 930 right-hand sides; DOP853 1e-6 → 7.5e-6 with 1020 (it rejects 12 of 70 steps on the
-    /// activation transients); RADAU5 and Rodas5P reach 1e-6 but cost 4–10× more on this nonstiff
-    /// model.
+    /// 930 right-hand sides; Tsit5 1e-6 → 3.5e-7 with 870 (DOPRI5 stays the default because it is
+    /// SciPy's `RK45`, so a tutorial user gets the step sequence they know); DOP853 1e-6 → 7.5e-6
+    /// with 1020 (it rejects 12 of 70 steps on the activation transients); RADAU5 and Rodas5P reach
+    /// 1e-6 but cost 4–10× more on this nonstiff model.
     fn default() -> Self {
         SimOptions {
             method: Method::Dopri5,

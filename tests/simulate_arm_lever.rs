@@ -80,7 +80,12 @@ fn max_traj_error(traj: &sinew::Trajectory, reference: &[Vec<f64>]) -> f64 {
 #[test]
 fn trajectories_match_reference_for_each_method() {
     let (_, checks, compiled) = setup();
-    for method in [Method::Dopri5, Method::Dop853, Method::Radau5] {
+    for method in [
+        Method::Dopri5,
+        Method::Tsit5,
+        Method::Dop853,
+        Method::Radau5,
+    ] {
         for sc in &checks.scenarios {
             let opts = SimOptions {
                 method,

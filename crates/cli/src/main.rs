@@ -34,6 +34,7 @@ struct Cli {
 #[derive(Clone, Copy, ValueEnum)]
 enum MethodArg {
     Dopri5,
+    Tsit5,
     Dop853,
     Radau5,
     Rodas5p,
@@ -161,6 +162,7 @@ fn main() -> ExitCode {
 fn method(m: MethodArg) -> Method {
     match m {
         MethodArg::Dopri5 => Method::Dopri5,
+        MethodArg::Tsit5 => Method::Tsit5,
         MethodArg::Dop853 => Method::Dop853,
         MethodArg::Radau5 => Method::Radau5,
         MethodArg::Rodas5p => Method::Rodas5P,

@@ -1,9 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5) with its 4th-order dense output.
 
-use crate::control::{Decision, PiController};
-use crate::error::Error;
-use crate::stepper::{Ctx, Stepper, clamp_step, error_norm, hinit, step_too_small};
-use crate::system::System;
+use crate::rk54::{Pair54, Rk54};
 
 const C2: f64 = 0.2;
 const C3: f64 = 0.3;
@@ -42,227 +39,55 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// DOPRI5 state and workspace.
+/// The DOPRI5 pair (Hairer's coefficients and dense output).
 #[derive(Debug)]
-pub(crate) struct Dopri5 {
-    t: f64,
-    t_old: f64,
-    h: f64,
-    h_used: f64,
-    x: Vec<f64>,
-    x_new: Vec<f64>,
-    xs: Vec<f64>,
-    k: [Vec<f64>; 7],
-    err: Vec<f64>,
-    rc: [Vec<f64>; 5],
-    ctrl: PiController,
-    last_rejected: bool,
-    nonfinite: Option<Error>,
-}
+pub(crate) struct Dopri5Pair;
 
-impl Dopri5 {
-    pub(crate) fn new(n: usize) -> Self {
-        let v = || vec![0.0; n];
-        Self {
-            t: 0.0,
-            t_old: 0.0,
-            h: 0.0,
-            h_used: 0.0,
-            x: v(),
-            x_new: v(),
-            xs: v(),
-            k: std::array::from_fn(|_| v()),
-            err: v(),
-            rc: std::array::from_fn(|_| v()),
-            ctrl: PiController::dopri5(),
-            last_rejected: false,
-            nonfinite: None,
-        }
-    }
+/// DOPRI5 state and workspace.
+pub(crate) type Dopri5 = Rk54<Dopri5Pair>;
 
-    /// Stages 2..7 from `k[0] = f(t, x)`; fills `x_new`, `k`, `err`.
-    fn stages<S: System + ?Sized>(
-        &mut self,
-        ctx: &mut Ctx<'_>,
-        sys: &mut S,
-        h: f64,
-        t_new: f64,
-    ) -> Result<(), Error> {
-        let t = self.t;
-        let n = self.x.len();
-        let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let (x, xs) = (&self.x[..n], &mut self.xs[..n]);
-        // Every vector resliced to length n, so the loops below compile without bounds checks.
-        let (k1, k2, k3, k4, k5, k6, k7) = (
-            &mut k1[..n],
-            &mut k2[..n],
-            &mut k3[..n],
-            &mut k4[..n],
-            &mut k5[..n],
-            &mut k6[..n],
-            &mut k7[..n],
+impl Pair54 for Dopri5Pair {
+    const C: [f64; 4] = [C2, C3, C4, C5];
+    const A: [[f64; 6]; 6] = [
+        [A21, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [A31, A32, 0.0, 0.0, 0.0, 0.0],
+        [A41, A42, A43, 0.0, 0.0, 0.0],
+        [A51, A52, A53, A54, 0.0, 0.0],
+        [A61, A62, A63, A64, A65, 0.0],
+        [A71, 0.0, A73, A74, A75, A76],
+    ];
+    const E: [f64; 7] = [E1, 0.0, E3, E4, E5, E6, E7];
+
+    /// Hairer's continuous extension `x_old + s(r1 + (1-s)(r2 + s(r3 + (1-s) r4)))`,
+    /// with `d = [x_old, r1, r2, r3, r4]`.
+    fn dense(h: f64, x: &[f64], x_new: &[f64], k: &[Vec<f64>; 7], d: &mut [Vec<f64>; 5]) {
+        let n = x.len();
+        let [k1, _, k3, k4, k5, k6, k7] = k;
+        let [r0, r1, r2, r3, r4] = d;
+        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+        let (r0, r1, r2, r3, r4) = (
+            &mut r0[..n],
+            &mut r1[..n],
+            &mut r2[..n],
+            &mut r3[..n],
+            &mut r4[..n],
         );
+        let x_new = &x_new[..n];
         for i in 0..n {
-            xs[i] = x[i] + h * A21 * k1[i];
-        }
-        ctx.rhs(sys, t + C2 * h, xs, k2)?;
-        for i in 0..n {
-            xs[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
-        }
-        ctx.rhs(sys, t + C3 * h, xs, k3)?;
-        for i in 0..n {
-            xs[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-        }
-        ctx.rhs(sys, t + C4 * h, xs, k4)?;
-        for i in 0..n {
-            xs[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-        }
-        ctx.rhs(sys, t + C5 * h, xs, k5)?;
-        for i in 0..n {
-            xs[i] =
-                x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-        }
-        ctx.rhs(sys, t_new, xs, k6)?;
-        let xn = &mut self.x_new[..n];
-        for i in 0..n {
-            xn[i] =
-                x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
-        }
-        ctx.rhs(sys, t_new, xn, k7)?;
-        let err = &mut self.err[..n];
-        for i in 0..n {
-            err[i] =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        }
-        Ok(())
-    }
-}
-
-impl Stepper for Dopri5 {
-    fn begin<S: System + ?Sized>(
-        &mut self,
-        ctx: &mut Ctx<'_>,
-        sys: &mut S,
-        t: f64,
-        x: &[f64],
-        t_end: f64,
-        _segment: usize,
-    ) -> Result<(), Error> {
-        self.t = t;
-        self.t_old = t;
-        self.x.copy_from_slice(x);
-        self.h_used = 0.0;
-        self.ctrl.reset();
-        self.last_rejected = false;
-        self.nonfinite = None;
-        ctx.rhs(sys, t, x, &mut self.k[0])?;
-        self.h = match ctx.h0 {
-            Some(h) => h,
-            None => {
-                let [k1, k2, ..] = &mut self.k;
-                hinit(ctx, sys, t, x, k1, 5, t_end - t, &mut self.xs, k2)?
-            }
-        };
-        Ok(())
-    }
-
-    fn step<S: System + ?Sized>(
-        &mut self,
-        ctx: &mut Ctx<'_>,
-        sys: &mut S,
-        t_end: f64,
-    ) -> Result<(), Error> {
-        loop {
-            ctx.count_step(self.t)?;
-            let (h, last) = clamp_step(self.t, self.h, ctx.h_max, t_end);
-            if let Some(e) = step_too_small(self.t, h) {
-                return Err(self.nonfinite.take().unwrap_or(e));
-            }
-            let t_new = if last { t_end } else { self.t + h };
-            match self.stages(ctx, sys, h, t_new) {
-                Ok(()) => self.nonfinite = None,
-                Err(e @ Error::NonFiniteDerivative { .. }) => {
-                    self.nonfinite = Some(e);
-                    ctx.stats.nreject += 1;
-                    self.last_rejected = true;
-                    self.h = 0.25 * h;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            }
-            let err = error_norm(&self.err, &self.x, &self.x_new, ctx.rtol, ctx.atol);
-            match self.ctrl.decide(h, err) {
-                Decision::Accept(mut hnew) => {
-                    let n = self.x.len();
-                    let [k1, _, k3, k4, k5, k6, k7] = &self.k;
-                    let [r0, r1, r2, r3, r4] = &mut self.rc;
-                    let (k1, k3, k4, k5, k6, k7) =
-                        (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
-                    let (r0, r1, r2, r3, r4) = (
-                        &mut r0[..n],
-                        &mut r1[..n],
-                        &mut r2[..n],
-                        &mut r3[..n],
-                        &mut r4[..n],
-                    );
-                    let (x, x_new) = (&self.x[..n], &self.x_new[..n]);
-                    for i in 0..n {
-                        let dx = x_new[i] - x[i];
-                        let bspl = h * k1[i] - dx;
-                        r0[i] = x[i];
-                        r1[i] = dx;
-                        r2[i] = bspl;
-                        r3[i] = dx - h * k7[i] - bspl;
-                        r4[i] = h
-                            * (D1 * k1[i]
-                                + D3 * k3[i]
-                                + D4 * k4[i]
-                                + D5 * k5[i]
-                                + D6 * k6[i]
-                                + D7 * k7[i]);
-                    }
-                    self.k.swap(0, 6);
-                    std::mem::swap(&mut self.x, &mut self.x_new);
-                    self.t_old = self.t;
-                    self.t = t_new;
-                    self.h_used = h;
-                    hnew = hnew.min(ctx.h_max);
-                    if self.last_rejected {
-                        hnew = hnew.min(h);
-                    }
-                    self.last_rejected = false;
-                    self.h = hnew;
-                    return Ok(());
-                }
-                Decision::Reject(hnew) => {
-                    ctx.stats.nreject += 1;
-                    self.last_rejected = true;
-                    self.h = hnew;
-                }
-            }
+            let dx = x_new[i] - x[i];
+            let bspl = h * k1[i] - dx;
+            r0[i] = x[i];
+            r1[i] = dx;
+            r2[i] = bspl;
+            r3[i] = dx - h * k7[i] - bspl;
+            r4[i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-
-    fn x(&self) -> &[f64] {
-        &self.x
-    }
-
-    fn t_old(&self) -> f64 {
-        self.t_old
-    }
-
-    fn interpolate(&self, t: f64, out: &mut [f64]) {
-        if self.h_used == 0.0 {
-            out.copy_from_slice(&self.x);
-            return;
-        }
-        let s = (t - self.t_old) / self.h_used;
+    fn interpolate(s: f64, d: &[Vec<f64>; 5], out: &mut [f64]) {
         let s1 = 1.0 - s;
-        let [r0, r1, r2, r3, r4] = &self.rc;
+        let [r0, r1, r2, r3, r4] = d;
         for i in 0..out.len() {
             out[i] = r0[i] + s * (r1[i] + s1 * (r2[i] + s * (r3[i] + s1 * r4[i])));
         }

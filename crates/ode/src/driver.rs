@@ -14,6 +14,7 @@ use crate::rodas::Rodas5P;
 use crate::solution::{EventRecord, Solution, Status};
 use crate::stepper::{Ctx, Stepper};
 use crate::system::{MassKind, System};
+use crate::tsit5::Tsit5;
 
 /// Driver scratch, allocated once per [`Solver`].
 #[derive(Debug, Default)]
@@ -39,6 +40,7 @@ pub struct Solver {
     n: usize,
     scratch: Scratch,
     dopri5: Option<Box<Dopri5>>,
+    tsit5: Option<Box<Tsit5>>,
     dop853: Option<Box<Dop853>>,
     radau5: Option<Box<Radau5>>,
     rodas: Option<Box<Rodas5P>>,
@@ -71,6 +73,7 @@ impl Solver {
             n,
             scratch,
             dopri5: None,
+            tsit5: None,
             dop853: None,
             radau5: None,
             rodas: None,
@@ -138,6 +141,10 @@ impl Solver {
         match options.method {
             Method::Dopri5 => {
                 let st = self.dopri5.get_or_insert_with(|| Box::new(Dopri5::new(n)));
+                run(&mut **st, sc, sys, t0, t1, x0, options)
+            }
+            Method::Tsit5 => {
+                let st = self.tsit5.get_or_insert_with(|| Box::new(Tsit5::new(n)));
                 run(&mut **st, sc, sys, t0, t1, x0, options)
             }
             Method::Dop853 => {

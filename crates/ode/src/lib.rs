@@ -75,6 +75,7 @@
 //! | method | kind | order (dense) | mass matrix | notes |
 //! |---|---|---|---|---|
 //! | [`Method::Dopri5`] | explicit RK | 5(4) (4) | identity | Hairer's DOPRI5: `hinit`, PI control β = 0.04 |
+//! | [`Method::Tsit5`] | explicit RK | 5(4) (4) | identity | Tsitouras (2011), DOPRI5's step control |
 //! | [`Method::Dop853`] | explicit RK | 8(5,3) (7) | identity | Hairer's DOP853, three extra stages for dense output only when needed |
 //! | [`Method::Radau5`] | implicit RK, collocation | 5 (3, the collocation polynomial) | constant or `M(t, x)`, may be singular | Hairer's RADAU5 |
 //! | [`Method::Rodas5P`] | Rosenbrock, stiffly accurate | 5(4) (4) | constant, may be singular; `M(t, x)` nonsingular | Steinebach (2023) |
@@ -293,10 +294,12 @@ mod mass;
 mod options;
 mod radau5;
 mod reverse;
+mod rk54;
 mod rodas;
 mod solution;
 mod stepper;
 mod system;
+mod tsit5;
 
 pub use driver::{Solver, solve};
 pub use error::{Error, Failure};

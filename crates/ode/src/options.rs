@@ -9,6 +9,9 @@ pub enum Method {
     /// Dormand–Prince 5(4) with 4th-order dense output (Hairer's DOPRI5). Non-stiff.
     #[default]
     Dopri5,
+    /// Tsitouras 5(4) with its 4th-order dense output (Tsit5). Non-stiff; for the
+    /// same tolerance it usually needs fewer steps than DOPRI5.
+    Tsit5,
     /// Dormand–Prince 8(5,3) with 7th-order dense output (Hairer's DOP853). Non-stiff.
     Dop853,
     /// Radau IIA, order 5, 3 stages (Hairer's RADAU5). Stiff, DAEs of index 1.

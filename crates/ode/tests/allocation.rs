@@ -41,6 +41,7 @@ fn no_allocation_per_step() {
     let _profiler = dhat::Profiler::builder().testing().build();
     let methods = [
         Method::Dopri5,
+        Method::Tsit5,
         Method::Dop853,
         Method::Radau5,
         Method::Rodas5P,

@@ -4,8 +4,9 @@
 
 use sinew_ode::{Direction, Error, Event, FnSystem, Method, Options, Status, System, solve};
 
-const METHODS: [Method; 5] = [
+const METHODS: [Method; 6] = [
     Method::Dopri5,
+    Method::Tsit5,
     Method::Dop853,
     Method::Radau5,
     Method::Rodas5P,

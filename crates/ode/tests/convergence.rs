@@ -74,6 +74,7 @@ fn step_orders() {
     // pre-asymptotic drift seen when measuring (printed with --nocapture).
     for (method, h, p) in [
         (Method::Dopri5, 0.1, 5.0),
+        (Method::Tsit5, 0.1, 5.0),
         (Method::Dop853, 0.4, 8.0),
         (Method::Radau5, 0.2, 5.0),
         (Method::Rodas5P, 0.2, 5.0),
@@ -94,6 +95,7 @@ fn dense_output_orders() {
     // RADAU5, whose interpolation error approaches its asymptote slowly.
     for (method, h, p) in [
         (Method::Dopri5, 0.1, 4.0),
+        (Method::Tsit5, 0.1, 4.0),
         (Method::Dop853, 0.4, 7.0),
         (Method::Radau5, 0.05, 4.0),
         (Method::Rodas5P, 0.2, 4.0),
@@ -113,6 +115,7 @@ fn tolerance_proportionality() {
     // controller; DOP853 is far more accurate than asked at loose rtol).
     for method in [
         Method::Dopri5,
+        Method::Tsit5,
         Method::Dop853,
         Method::Radau5,
         Method::Rodas5P,

@@ -5,8 +5,9 @@ use sinew_ode::{
     Direction, Error, Event, FnSystem, Method, Options, Solver, Status, System, solve,
 };
 
-const METHODS: [Method; 5] = [
+const METHODS: [Method; 6] = [
     Method::Dopri5,
+    Method::Tsit5,
     Method::Dop853,
     Method::Radau5,
     Method::Rodas5P,

@@ -44,6 +44,9 @@ fn arenstorf_digits() {
     for (method, margins) in [
         // measured margins (digits below promised) for rtol 1e-4, 1e-6, 1e-8
         (Method::Dopri5, [3.5, 5.0, 4.5]),
+        // Tsit5 measured -0.13, 1.57, 4.02 (the loose run loses the orbit at
+        // the first close approach, as DOPRI5's nearly does)
+        (Method::Tsit5, [4.63, 4.93, 4.48]),
         (Method::Dop853, [2.8, 4.3, 4.4]),
     ] {
         for (k, rtol) in [1e-4, 1e-6, 1e-8].into_iter().enumerate() {
@@ -65,6 +68,8 @@ fn kepler_digits_and_invariants() {
     let t1 = 20.0;
     for (method, margins) in [
         (Method::Dopri5, [3.3, 3.0, 2.1]),
+        // Tsit5 measured 1.69, 4.97, 6.17
+        (Method::Tsit5, [2.81, 1.53, 2.33]),
         (Method::Dop853, [1.4, 2.5, 2.6]),
     ] {
         for (k, rtol) in [1e-4, 1e-6, 1e-8].into_iter().enumerate() {
@@ -100,6 +105,8 @@ fn pleiades_digits() {
         // digits below promised for rtol 1e-4, 1e-6, 1e-8: measured (1.06,
         // 2.96, 5.52 and 2.61, 3.72, 5.79) minus 0.5 of slack
         (Method::Dopri5, [3.44, 3.54, 2.98]),
+        // Tsit5 measured 1.47, 3.67, 6.15
+        (Method::Tsit5, [3.03, 2.83, 2.35]),
         (Method::Dop853, [1.89, 2.78, 2.71]),
     ] {
         for (k, rtol) in [1e-4, 1e-6, 1e-8].into_iter().enumerate() {
