@@ -8,13 +8,14 @@ trajectory (``tests/data/arm_lever_checks.json``) and Sinew's speed-up ratios::
     pip install sympy scipy numpy casadi pydiffsol
     python3 benches/compare/run_all.py [--repeat N] [--skip-scipy]
 
-Sinew: DOPRI5 on SymPy's export and on the natively derived model (``@tutorial``) at each
-tolerance; its time is ``sinew bench``'s median of 21 warm in-process runs of ``sinew::simulate``
+Sinew: DOPRI5, Tsit5 and DOP853 on SymPy's export and on the natively derived model (``@tutorial``) at
+each tolerance; its time is ``sinew bench``'s median of 21 warm in-process runs of ``sinew::simulate``
 (states only, dense output at the 301 samples; parsing and compiling excluded, as the other tools'
 model building is), its error from one ``sinew simulate``. The ratios compare Sinew with each tool
 at the fastest run whose error is ≤ 1e-5 (Sinew at its own fastest such run), at equal
 ``rtol = 1e-6``, and, for SciPy (whose script reports the same max error), with Sinew's fastest run
-at least as accurate as SciPy's.
+at least as accurate as SciPy's; finally, for every CasADi and diffsol run, with Sinew's fastest
+run (either method) at least as accurate as that run.
 """
 import argparse
 import json
@@ -40,12 +41,16 @@ def python(script, *args):
 
 
 SINEW_RTOLS = (1e-3, 1e-4, 3e-5, 2e-5, 1e-5, 1e-6, 1e-7, 1e-8)
-SINEW_MODELS = (('sinew dopri5', str(alm.MODEL)), ('sinew native', '@tutorial'))
+SINEW_MODELS = (('sinew dopri5', str(alm.MODEL), 'dopri5'), ('sinew native', '@tutorial', 'dopri5'),
+                ('sinew tsit5', str(alm.MODEL), 'tsit5'),
+                ('sinew native tsit5', '@tutorial', 'tsit5'),
+                ('sinew dop853', str(alm.MODEL), 'dop853'),
+                ('sinew native dop853', '@tutorial', 'dop853'))
 
 
 def sinew_runs(sc):
-    """Sinew DOPRI5 at each of ``SINEW_RTOLS`` (``atol = rtol / 100``), on SymPy's export and on the
-    model derived natively (``@tutorial``). Time: ``sinew bench --json``'s in-process median of 21
+    """Sinew DOPRI5, Tsit5 and DOP853 at each of ``SINEW_RTOLS`` (``atol = rtol / 100``), on SymPy's export
+    and on the model derived natively (``@tutorial``). Time: ``sinew bench --json``'s in-process median of 21
     warm ``sinew::simulate`` runs, states only (the other tools are timed warm and in-process too,
     and compute no outputs); error and nfev from one ``sinew simulate``."""
     ref = np.array(sc['x'])
@@ -54,16 +59,16 @@ def sinew_runs(sc):
     with tempfile.TemporaryDirectory() as tmp:
         path = pathlib.Path(tmp) / 'biceps_pulse.json'
         path.write_text(json.dumps({k: sc[k] for k in keys}))
-        for tool, model in SINEW_MODELS:
+        for tool, model, method in SINEW_MODELS:
             for rtol in SINEW_RTOLS:
-                tol = ['--rtol', repr(rtol), '--atol', repr(rtol / 100)]
+                tol = ['--method', method, '--rtol', repr(rtol), '--atol', repr(rtol / 100)]
                 doc = json.loads(subprocess.run(
                     [str(SINEW), 'simulate', model, '--scenario', str(path), *tol, '--out', '-'],
                     check=True, capture_output=True, text=True).stdout)
                 bench = json.loads(subprocess.run(
                     [str(SINEW), 'bench', model, '--scenario', str(path), *tol, '--json'],
                     check=True, capture_output=True, text=True).stdout)
-                rows.append({'tool': tool, 'rtol': rtol, 'atol': rtol / 100,
+                rows.append({'tool': tool, 'method': method, 'rtol': rtol, 'atol': rtol / 100,
                              'time_s': bench['simulate_states_only_s'],
                              'error': float(np.max(np.abs(np.array(doc['x']) - ref))),
                              'nfev': doc['stats']['nfev'], 'bench': bench})
@@ -129,8 +134,31 @@ def main():
           f"{bench['simulate_s'] * 1e3:.4f} ms; (M, F) eval {bench['eval_ns']['mass_forcing']:.0f}"
           f" ns, rhs {bench['eval_ns']['rhs']:.0f} ns")
 
-    for sinew_tool in ('sinew dopri5', 'sinew native'):
+    for sinew_tool, *_ in SINEW_MODELS:
         speedups(rows, scipy, sinew_tool)
+    print('\nat equal or better accuracy, run by run (tool time / time of the fastest Sinew run, '
+          'any method, whose error is at most the tool run\'s):')
+    for model, tools in (('export', ('sinew dopri5', 'sinew tsit5', 'sinew dop853')),
+                         ('native', ('sinew native', 'sinew native tsit5', 'sinew native dop853'))):
+        equal_accuracy(rows, tools, model)
+
+
+def equal_accuracy(rows, sinew_tools, label):
+    """For every CasADi and diffsol run, the ratio of its time to that of the fastest run of
+    ``sinew_tools`` whose max error is at most the run's (issue #9's "at equal or better
+    accuracy", taken literally: no shared error threshold)."""
+    mine = [r for r in rows if r['tool'] in sinew_tools]
+    for tool in ('casadi cvodes', 'diffsol tsit45', 'diffsol bdf'):
+        parts = []
+        for r in (r for r in rows if r['tool'] == tool):
+            ok = [m for m in mine if m['error'] <= r['error']]
+            if not ok:
+                parts.append(f"rtol {r['rtol']:.0e} (err {r['error']:.1e}): no Sinew run as accurate")
+                continue
+            m = min(ok, key=lambda m: m['time_s'])
+            parts.append(f"rtol {r['rtol']:.0e} (err {r['error']:.1e}) {r['time_s'] / m['time_s']:.2f}x "
+                         f"[{m['method']} {m['rtol']:.0e}, err {m['error']:.1e}]")
+        print(f'  {label} vs {tool}: ' + '; '.join(parts))
 
 
 def speedups(rows, scipy, sinew_tool):
