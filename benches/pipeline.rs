@@ -153,17 +153,18 @@ fn pipeline(c: &mut Criterion) {
         });
     }
 
-    // Sweep throughput: 64 biceps runs with the lever stiffness k and the biceps' peak isometric
-    // force perturbed (neither changes the consistent initial configuration), each through
-    // `sinew::simulate` on the shared compiled model, on a rayon pool of 1 or 2 threads.
+    // Sweep throughput: 256 biceps runs with the lever stiffness k and the biceps' peak isometric
+    // force perturbed (neither changes the consistent initial configuration), on the shared
+    // compiled model, on a rayon pool of 1 or 2 threads with one `sinew::Simulator` per worker
+    // (as `examples/sweep.rs` runs them; 256 runs, so the last run's wait is a small share).
     let fast = CompiledModel::build(&model, BuildOptions { jacobian: false }).expect("builds");
     let k_index = parameter_index(&fast, "k");
     let f_index = parameter_index(&fast, "F_M_max_biceps");
-    let runs: Vec<Scenario> = (0..64)
+    let runs: Vec<Scenario> = (0..256)
         .map(|i| {
             let mut p = fast.parameter_values.clone();
-            p[k_index] = 1.0 + 9.0 * (i % 8) as f64 / 7.0;
-            p[f_index] *= 0.7 + 0.6 * (i / 8) as f64 / 7.0;
+            p[k_index] = 1.0 + 9.0 * (i % 16) as f64 / 15.0;
+            p[f_index] *= 0.7 + 0.6 * (i / 16) as f64 / 15.0;
             Scenario {
                 parameter_values: Some(p),
                 ..scenario.clone()
@@ -176,16 +177,14 @@ fn pipeline(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .expect("a thread pool");
-        g.bench_function(format!("sweep 64 runs, {threads} thread(s)"), |b| {
+        g.bench_function(format!("sweep 256 runs, {threads} thread(s)"), |b| {
             b.iter(|| {
                 pool.install(|| {
                     runs.par_iter()
-                        .map(|sc| {
-                            sinew::simulate(&fast, sc, &opts)
-                                .expect("simulates")
-                                .t
-                                .len()
-                        })
+                        .map_init(
+                            || sinew::Simulator::new(&fast),
+                            |sim, sc| sim.simulate(sc, &opts).expect("simulates").t.len(),
+                        )
                         .sum::<usize>()
                 })
             })
