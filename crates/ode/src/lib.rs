@@ -1,6 +1,6 @@
 //! Adaptive integrators for `M(t, x) x' = f(t, x)`: explicit
-//! Dormand–Prince 5(4) and 8(5,3), Radau IIA order 5, the Rosenbrock
-//! method Rodas5P and variable-order BDF, with dense output, events, stop
+//! Dormand–Prince 5(4) and 8(5,3) and Tsitouras 5(4), Radau IIA order 5,
+//! the Rosenbrock method Rodas5P and variable-order BDF, with dense output, events, stop
 //! times and index-1 DAEs.
 //!
 //! The crate knows nothing symbolic: it integrates anything implementing
@@ -267,10 +267,12 @@
 //! `tests/explicit_accuracy.rs`) assert these digits minus stated margins,
 //! and that RADAU5 and Rodas5P reach SciPy Radau's digits (committed in
 //! `tests/data/scipy_radau_scd.csv` by `scipy_reference.py --write-scd`);
-//! `tests/convergence.rs` measures the orders (DOPRI5, DOP853, RADAU5,
-//! Rodas5P: 5, 8, 5, 5 under fixed step halving; dense output at least
-//! 4, 7, 4, 4) and tolerance proportionality for all five methods (BDF,
-//! being variable-order, has no fixed-step order to measure);
+//! `tests/convergence.rs` measures the orders (DOPRI5, Tsit5, DOP853,
+//! RADAU5, Rodas5P: 5, 5, 8, 5, 5 under fixed step halving; dense output
+//! at least 4, 4, 7, 4, 4) and tolerance proportionality for all six
+//! methods (BDF, being variable-order, has no fixed-step order to measure);
+//! Tsit5's tableau is checked against the order conditions in its module's
+//! unit tests;
 //! `tests/state_mass.rs` checks a state-dependent mass against a known
 //! solution (RADAU5, Rodas5P, BDF; exact and finite-difference
 //! `d(M v)/dx`; Rodas5P's order 5 with it);
