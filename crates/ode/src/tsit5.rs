@@ -209,9 +209,9 @@ mod tests {
     }
 
     // Tolerance 1e-14: the residuals are sums of at most seven products of
-    // coefficients below 100 in magnitude, each rounded to f64 (relative
-    // error 1.1e-16), so rounding alone stays below ~1e-13 · 0.1; a wrong
-    // digit in any coefficient gives residuals of 1e-6 or more.
+    // coefficients below 13 in magnitude, each rounded to f64 (relative
+    // error 1.1e-16), so rounding alone stays near 1e-15 (1.1e-15
+    // measured); a wrong digit in any coefficient gives 1e-6 or more.
     #[test]
     fn tableau_has_order_five_with_an_embedded_order_four() {
         let (a, c, b, bh) = tableau();
@@ -236,6 +236,11 @@ mod tests {
 
     /// The dense weights `b_i(θ)` reduce to `b` at θ = 1 and satisfy the
     /// continuous order conditions up to 4 (`Σ b_i(θ) Φ_i(τ) = θ^ρ/γ(τ)`).
+    ///
+    /// Tolerance 5e-14: the weights' coefficients reach 88 in magnitude and
+    /// carry the rounding of their 16-digit values, so the residuals come
+    /// to ~1e-14 (7.3e-15 measured, 2.7e-15 for `b_i(1) - b_i`); a wrong
+    /// digit gives 1e-6 or more.
     #[test]
     fn dense_output_has_order_four() {
         let (a, c, b, _) = tableau();
@@ -254,7 +259,7 @@ mod tests {
         let w1 = weights(1.0);
         for i in 0..7 {
             assert!(
-                (w1[i] - b[i]).abs() < 1e-14,
+                (w1[i] - b[i]).abs() < 5e-14,
                 "b_{}(1) = {} != {}",
                 i + 1,
                 w1[i],
@@ -282,7 +287,7 @@ mod tests {
             ];
             for (k, (got, want)) in checks.iter().enumerate() {
                 assert!(
-                    (got - want).abs() < 1e-14,
+                    (got - want).abs() < 5e-14,
                     "θ = {th}, condition {k}: {got} vs {want}"
                 );
             }
