@@ -16,7 +16,8 @@ use crate::rk54::{Pair54, Rk54};
 // Nodes `c`, stage weights `a` (row 7 = the 5th-order weights `b`, FSAL),
 // the error weights `e = b - b̂` and the dense-output weights
 // `b_i(θ) = Σ_j R_ij θ^j`, as f64 nearest to the paper's values (rounded
-// from the 80-digit values in OrdinaryDiffEq.jl's tableau).
+// from the 80-digit values in OrdinaryDiffEq.jl's tableau, and checked in
+// 60-digit arithmetic, by `tests/tsit5_tableau.py`, which prints them).
 const C2: f64 = 0.161;
 const C3: f64 = 0.327;
 const C4: f64 = 0.9;
