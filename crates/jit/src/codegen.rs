@@ -110,7 +110,9 @@ impl PairKind {
     /// `tanh`; interleaved minima against SymPy's C, `examples`-style harness on
     /// `benches/tutorial_kernel.rs`'s inputs): every kind inline 0.807×, `exp` and `log` inline
     /// 0.821×, `exp` only 0.830×, none 0.854×; Cranelift time about 4.4, 3.6, 3.4 and 2.6 ms.
-    /// The others' inline code costs more compile time than it saves at run time.
+    /// The others' inline code costs more compile time than it saves at run time. Neither inline
+    /// kind has a library fallback; one that had would call the library from its cold path
+    /// directly, as the two-lane kernels do.
     fn inline(self) -> bool {
         matches!(self, PairKind::Call(MathFn::Exp | MathFn::Log))
     }
@@ -141,7 +143,7 @@ impl PairKind {
 
     /// The symbol of the helper that calls the library on each lane (for arguments out of the
     /// inline range), if the kind has one.
-    pub(crate) fn fallback_symbol(self) -> Option<&'static str> {
+    fn fallback_symbol(self) -> Option<&'static str> {
         match self {
             PairKind::Call(MathFn::Sin) => Some("sinew_pair_sin_fallback"),
             PairKind::Call(MathFn::Cos) => Some("sinew_pair_cos_fallback"),
@@ -207,21 +209,9 @@ pub(crate) fn define_pair_helper(
         }
         _ => None,
     };
-    let id = helper_function(
-        module,
-        ctx,
-        fctx,
-        kind.symbol(),
-        fma,
-        fallback,
-        |e, x| match kind {
-            PairKind::Call(g) => e.inline_call(g, x).map(|v| vec![v]),
-            PairKind::SinCos => {
-                let (s, c, big) = e.vm().sincos(x);
-                e.with_fallback(Callee::SinCos, x, big, &[s, c])
-            }
-        },
-    )?;
+    let id = helper_function(module, ctx, fctx, kind.symbol(), fma, fallback, |e, x| {
+        e.pair_math(kind, x)
+    })?;
     ids.push((kind.symbol(), id));
     Ok(ids)
 }
@@ -575,22 +565,10 @@ impl<'b> Emitter<'_, 'b, '_> {
         let x = self.b.ins().scalar_to_vector(types::F64X2, a);
         let x = self.b.ins().insertlane(x, b, 1);
         if kind.inline() {
-            let saved = (self.lanes, self.fallback);
+            let saved = self.lanes;
             self.lanes = Lanes::Two;
-            if let Some(name) = kind.fallback_symbol() {
-                let f = self.callee(Callee::Helper(name))?;
-                let out = self.helper_out();
-                self.fallback = Some((f, out));
-            }
-            let r = match inst {
-                Inst::Call(g, _) => self.inline_call(g, x).map(|v| vec![v]),
-                Inst::SinCos(_) => {
-                    let (s, c, big) = self.vm().sincos(x);
-                    self.with_fallback(Callee::SinCos, x, big, &[s, c])
-                }
-                _ => Err(codegen_err("only calls pair")),
-            };
-            (self.lanes, self.fallback) = saved;
+            let r = self.pair_math(kind, x);
+            self.lanes = saved;
             return Ok(r?
                 .into_iter()
                 .map(|v| {
@@ -613,6 +591,19 @@ impl<'b> Emitter<'_, 'b, '_> {
                 )
             })
             .collect())
+    }
+
+    /// The two-lane evaluation of `kind` at `x` (in two-lane mode): the body of its helper
+    /// ([`define_pair_helper`]) and the inline code of a pair ([`PairKind::inline`]), so both
+    /// compute the same.
+    fn pair_math(&mut self, kind: PairKind, x: CValue) -> Result<Vec<CValue>> {
+        match kind {
+            PairKind::Call(g) => self.inline_call(g, x).map(|v| vec![v]),
+            PairKind::SinCos => {
+                let (s, c, big) = self.vm().sincos(x);
+                self.with_fallback(Callee::SinCos, x, big, &[s, c])
+            }
+        }
     }
 
     /// The address of the buffer helpers write their results to ([`helper_signature`]): a stack

@@ -209,9 +209,8 @@ impl Kernel {
                 .collect();
             kinds.sort_by_key(|k| PairKind::ALL.iter().position(|p| p == k));
             kinds.dedup();
-            // Inline kinds still call their fallback helper (none of them has one today).
             for kind in kinds {
-                if kind.uses_helper() || kind.fallback_symbol().is_some() {
+                if kind.uses_helper() {
                     for &(name, p) in pair_helpers(kind)? {
                         jb.symbol(name, p as *const u8);
                     }

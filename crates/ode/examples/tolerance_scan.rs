@@ -1,6 +1,6 @@
 //! Digits and work of one stiff method on the Test Set problems HIRES,
-//! ROBER and VDPOL over a range of tolerances, as in the crate docs'
-//! work–precision notes.
+//! ROBER, VDPOL, OREGO and POLLU (`common::test_set_problems`) over a range
+//! of tolerances, as in the crate docs' work–precision notes.
 //!
 //! `cargo run --release -p sinew-ode --example tolerance_scan -- [bdf|radau5|rodas5p] [local|calibrated]`
 //!
