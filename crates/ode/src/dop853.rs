@@ -4,9 +4,10 @@
 
 #![allow(clippy::excessive_precision)] // coefficients kept exactly as published
 
-use crate::control::{Decision, PiController};
+use crate::control::PiController;
+use crate::erk::{Erk, ErkMethod};
 use crate::error::Error;
-use crate::stepper::{Ctx, Stepper, clamp_step, hinit, step_too_small};
+use crate::stepper::{Ctx, hinit};
 use crate::system::System;
 
 const NS: usize = 12;
@@ -211,13 +212,12 @@ const D: [[f64; 16]; 4] = [
     ],
 ];
 
+/// DOP853 under [`Erk`]'s step control.
+pub(crate) type Dop853 = Erk<Dop853Stages>;
+
 /// DOP853 state and workspace.
 #[derive(Debug)]
-pub(crate) struct Dop853 {
-    t: f64,
-    t_old: f64,
-    h: f64,
-    h_used: f64,
+pub(crate) struct Dop853Stages {
     x: Vec<f64>,
     x_new: Vec<f64>,
     xs: Vec<f64>,
@@ -226,28 +226,18 @@ pub(crate) struct Dop853 {
     /// Dense-output coefficients F0..F6 and the step's initial state.
     f: [Vec<f64>; 7],
     x_old: Vec<f64>,
-    ctrl: PiController,
-    last_rejected: bool,
-    nonfinite: Option<Error>,
 }
 
-impl Dop853 {
+impl Dop853Stages {
     pub(crate) fn new(n: usize) -> Self {
         let v = || vec![0.0; n];
         Self {
-            t: 0.0,
-            t_old: 0.0,
-            h: 0.0,
-            h_used: 0.0,
             x: v(),
             x_new: v(),
             xs: v(),
             k: (0..16).map(|_| v()).collect(),
             f: std::array::from_fn(|_| v()),
             x_old: v(),
-            ctrl: PiController::dop853(),
-            last_rejected: false,
-            nonfinite: None,
         }
     }
 
@@ -280,10 +270,10 @@ impl Dop853 {
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
+        t: f64,
         h: f64,
         t_new: f64,
     ) -> Result<f64, Error> {
-        let t = self.t;
         for s in 1..NS {
             let ts = if s == NS - 1 { t_new } else { t + C[s] * h };
             self.stage(ctx, sys, s, h, ts)?;
@@ -328,25 +318,22 @@ impl Dop853 {
     }
 }
 
-impl Stepper for Dop853 {
-    fn begin<S: System + ?Sized>(
+impl ErkMethod for Dop853Stages {
+    fn controller() -> PiController {
+        PiController::dop853()
+    }
+
+    fn start<S: System + ?Sized>(
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
         t: f64,
         x: &[f64],
         t_end: f64,
-        _segment: usize,
-    ) -> Result<(), Error> {
-        self.t = t;
-        self.t_old = t;
+    ) -> Result<f64, Error> {
         self.x.copy_from_slice(x);
-        self.h_used = 0.0;
-        self.ctrl.reset();
-        self.last_rejected = false;
-        self.nonfinite = None;
         ctx.rhs(sys, t, x, &mut self.k[0])?;
-        self.h = match ctx.h0 {
+        Ok(match ctx.h0 {
             Some(h) => h,
             None => {
                 let (k0, rest) = self.k.split_at_mut(1);
@@ -362,111 +349,67 @@ impl Stepper for Dop853 {
                     &mut rest[0],
                 )?
             }
-        };
-        Ok(())
+        })
     }
 
-    fn step<S: System + ?Sized>(
+    fn attempt<S: System + ?Sized>(
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
-        t_end: f64,
+        t: f64,
+        h: f64,
+        t_new: f64,
+    ) -> Result<f64, Error> {
+        let err = self.stages(ctx, sys, t, h, t_new)?;
+        let (_, tail) = self.k.split_at_mut(NS);
+        ctx.rhs(sys, t_new, &self.x_new, &mut tail[0])?;
+        Ok(err)
+    }
+
+    fn accept<S: System + ?Sized>(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        sys: &mut S,
+        t: f64,
+        h: f64,
     ) -> Result<(), Error> {
         let n = self.x.len();
-        loop {
-            ctx.count_step(self.t)?;
-            let (h, last) = clamp_step(self.t, self.h, ctx.h_max, t_end);
-            if let Some(e) = step_too_small(self.t, h) {
-                return Err(self.nonfinite.take().unwrap_or(e));
+        if ctx.need_dense {
+            for s in 13..16 {
+                self.stage(ctx, sys, s, h, t + C[s] * h)?;
             }
-            let t_new = if last { t_end } else { self.t + h };
-            let res = self.stages(ctx, sys, h, t_new).and_then(|err| {
-                let (head, tail) = self.k.split_at_mut(NS);
-                let _ = head;
-                ctx.rhs(sys, t_new, &self.x_new, &mut tail[0]).map(|_| err)
-            });
-            let err = match res {
-                Ok(err) => {
-                    self.nonfinite = None;
-                    err
-                }
-                Err(e @ Error::NonFiniteDerivative { .. }) => {
-                    self.nonfinite = Some(e);
-                    ctx.stats.nreject += 1;
-                    self.last_rejected = true;
-                    self.h = 0.25 * h;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            };
-            match self.ctrl.decide(h, err) {
-                Decision::Accept(mut hnew) => {
-                    if ctx.need_dense {
-                        for s in 13..16 {
-                            self.stage(ctx, sys, s, h, self.t + C[s] * h)?;
-                        }
+            for i in 0..n {
+                let dx = self.x_new[i] - self.x[i];
+                let f0 = self.k[0][i];
+                let f1 = self.k[NS][i];
+                self.f[0][i] = dx;
+                self.f[1][i] = h * f0 - dx;
+                self.f[2][i] = 2.0 * dx - h * (f1 + f0);
+            }
+            for r in 0..4 {
+                let fr = &mut self.f[3 + r];
+                fr.fill(0.0);
+                for (j, kj) in self.k.iter().enumerate() {
+                    let d = D[r][j];
+                    if d != 0.0 {
                         for i in 0..n {
-                            let dx = self.x_new[i] - self.x[i];
-                            let f0 = self.k[0][i];
-                            let f1 = self.k[NS][i];
-                            self.f[0][i] = dx;
-                            self.f[1][i] = h * f0 - dx;
-                            self.f[2][i] = 2.0 * dx - h * (f1 + f0);
-                        }
-                        for r in 0..4 {
-                            let fr = &mut self.f[3 + r];
-                            fr.fill(0.0);
-                            for (j, kj) in self.k.iter().enumerate() {
-                                let d = D[r][j];
-                                if d != 0.0 {
-                                    for i in 0..n {
-                                        fr[i] += h * d * kj[i];
-                                    }
-                                }
-                            }
+                            fr[i] += h * d * kj[i];
                         }
                     }
-                    self.x_old.copy_from_slice(&self.x);
-                    self.k.swap(0, NS);
-                    std::mem::swap(&mut self.x, &mut self.x_new);
-                    self.t_old = self.t;
-                    self.t = t_new;
-                    self.h_used = h;
-                    hnew = hnew.min(ctx.h_max);
-                    if self.last_rejected {
-                        hnew = hnew.min(h);
-                    }
-                    self.last_rejected = false;
-                    self.h = hnew;
-                    return Ok(());
-                }
-                Decision::Reject(hnew) => {
-                    ctx.stats.nreject += 1;
-                    self.last_rejected = true;
-                    self.h = hnew;
                 }
             }
         }
-    }
-
-    fn t(&self) -> f64 {
-        self.t
+        self.x_old.copy_from_slice(&self.x);
+        self.k.swap(0, NS);
+        std::mem::swap(&mut self.x, &mut self.x_new);
+        Ok(())
     }
 
     fn x(&self) -> &[f64] {
         &self.x
     }
 
-    fn t_old(&self) -> f64 {
-        self.t_old
-    }
-
-    fn interpolate(&self, t: f64, out: &mut [f64]) {
-        if self.h_used == 0.0 {
-            out.copy_from_slice(&self.x);
-            return;
-        }
-        let s = (t - self.t_old) / self.h_used;
+    fn interpolate(&self, s: f64, out: &mut [f64]) {
         let s1 = 1.0 - s;
         let f = &self.f;
         for i in 0..out.len() {

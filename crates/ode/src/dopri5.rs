@@ -1,6 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5) with its 4th-order dense output.
 
-use crate::rk54::{Pair54, Rk54};
+use crate::rk54::{Pair54, Rk54Stepper};
 
 const C2: f64 = 0.2;
 const C3: f64 = 0.3;
@@ -44,7 +44,7 @@ const D7: f64 = 69997945.0 / 29380423.0;
 pub(crate) struct Dopri5Pair;
 
 /// DOPRI5 state and workspace.
-pub(crate) type Dopri5 = Rk54<Dopri5Pair>;
+pub(crate) type Dopri5 = Rk54Stepper<Dopri5Pair>;
 
 impl Pair54 for Dopri5Pair {
     const C: [f64; 4] = [C2, C3, C4, C5];

@@ -3,13 +3,14 @@
 //! [`Solver`] workspace and the [`solve`] entry point.
 
 use crate::bdf::Bdf;
-use crate::dop853::Dop853;
+use crate::dop853::{Dop853, Dop853Stages};
 use crate::dopri5::Dopri5;
 use crate::error::{Error, Failure};
 use crate::events::{crosses, locate};
 use crate::options::{Method, Options, ToleranceMode};
 use crate::radau5::Radau5;
 use crate::reverse::{Reversed, reversed_options, unreverse_failure, unreverse_solution};
+use crate::rk54::Rk54;
 use crate::rodas::Rodas5P;
 use crate::solution::{EventRecord, Solution, Status};
 use crate::stepper::{Ctx, Stepper};
@@ -140,15 +141,21 @@ impl Solver {
         let sc = &mut self.scratch;
         match options.method {
             Method::Dopri5 => {
-                let st = self.dopri5.get_or_insert_with(|| Box::new(Dopri5::new(n)));
+                let st = self
+                    .dopri5
+                    .get_or_insert_with(|| Box::new(Dopri5::new(Rk54::new(n))));
                 run(&mut **st, sc, sys, t0, t1, x0, options)
             }
             Method::Tsit5 => {
-                let st = self.tsit5.get_or_insert_with(|| Box::new(Tsit5::new(n)));
+                let st = self
+                    .tsit5
+                    .get_or_insert_with(|| Box::new(Tsit5::new(Rk54::new(n))));
                 run(&mut **st, sc, sys, t0, t1, x0, options)
             }
             Method::Dop853 => {
-                let st = self.dop853.get_or_insert_with(|| Box::new(Dop853::new(n)));
+                let st = self
+                    .dop853
+                    .get_or_insert_with(|| Box::new(Dop853::new(Dop853Stages::new(n))));
                 run(&mut **st, sc, sys, t0, t1, x0, options)
             }
             Method::Radau5 => {

@@ -288,6 +288,7 @@ mod control;
 mod dop853;
 mod dopri5;
 mod driver;
+mod erk;
 mod error;
 mod events;
 mod jacobian;

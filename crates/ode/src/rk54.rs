@@ -1,10 +1,11 @@
-//! The stepper shared by the seven-stage, first-same-as-last explicit
-//! Runge–Kutta pairs of order 5(4) (DOPRI5, Tsit5): stages, error estimate,
-//! step control and dense output, generic over the pair's tableau.
+//! The stages, error estimate and dense output shared by the seven-stage,
+//! first-same-as-last explicit Runge–Kutta pairs of order 5(4) (DOPRI5,
+//! Tsit5), generic over the pair's tableau; the step loop is [`Erk`]'s.
 
-use crate::control::{Decision, PiController};
+use crate::control::PiController;
+use crate::erk::{Erk, ErkMethod};
 use crate::error::Error;
-use crate::stepper::{Ctx, Stepper, clamp_step, error_norm, hinit, step_too_small};
+use crate::stepper::{Ctx, error_norm, hinit};
 use crate::system::System;
 
 /// A seven-stage FSAL 5(4) pair: stage 7 is evaluated at the new solution
@@ -28,22 +29,18 @@ pub(crate) trait Pair54 {
     fn interpolate(s: f64, d: &[Vec<f64>; 5], out: &mut [f64]);
 }
 
+/// A [`Pair54`] integration under [`Erk`]'s step control.
+pub(crate) type Rk54Stepper<T> = Erk<Rk54<T>>;
+
 /// State and workspace of a [`Pair54`] integration.
 #[derive(Debug)]
 pub(crate) struct Rk54<T> {
-    t: f64,
-    t_old: f64,
-    h: f64,
-    h_used: f64,
     x: Vec<f64>,
     x_new: Vec<f64>,
     xs: Vec<f64>,
     k: [Vec<f64>; 7],
     err: Vec<f64>,
     d: [Vec<f64>; 5],
-    ctrl: PiController,
-    last_rejected: bool,
-    nonfinite: Option<Error>,
     pair: std::marker::PhantomData<T>,
 }
 
@@ -51,19 +48,12 @@ impl<T: Pair54> Rk54<T> {
     pub(crate) fn new(n: usize) -> Self {
         let v = || vec![0.0; n];
         Self {
-            t: 0.0,
-            t_old: 0.0,
-            h: 0.0,
-            h_used: 0.0,
             x: v(),
             x_new: v(),
             xs: v(),
             k: std::array::from_fn(|_| v()),
             err: v(),
             d: std::array::from_fn(|_| v()),
-            ctrl: PiController::dopri5(),
-            last_rejected: false,
-            nonfinite: None,
             pair: std::marker::PhantomData,
         }
     }
@@ -73,11 +63,11 @@ impl<T: Pair54> Rk54<T> {
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
+        t: f64,
         h: f64,
         t_new: f64,
     ) -> Result<(), Error> {
         let (a, c, e) = (&T::A, &T::C, &T::E);
-        let t = self.t;
         let n = self.x.len();
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
         let (x, xs) = (&self.x[..n], &mut self.xs[..n]);
@@ -143,103 +133,68 @@ impl<T: Pair54> Rk54<T> {
     }
 }
 
-impl<T: Pair54> Stepper for Rk54<T> {
-    fn begin<S: System + ?Sized>(
+impl<T: Pair54> ErkMethod for Rk54<T> {
+    fn controller() -> PiController {
+        PiController::dopri5()
+    }
+
+    fn start<S: System + ?Sized>(
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
         t: f64,
         x: &[f64],
         t_end: f64,
-        _segment: usize,
-    ) -> Result<(), Error> {
-        self.t = t;
-        self.t_old = t;
+    ) -> Result<f64, Error> {
         self.x.copy_from_slice(x);
-        self.h_used = 0.0;
-        self.ctrl.reset();
-        self.last_rejected = false;
-        self.nonfinite = None;
         ctx.rhs(sys, t, x, &mut self.k[0])?;
-        self.h = match ctx.h0 {
+        Ok(match ctx.h0 {
             Some(h) => h,
             None => {
                 let [k1, k2, ..] = &mut self.k;
                 hinit(ctx, sys, t, x, k1, 5, t_end - t, &mut self.xs, k2)?
             }
-        };
-        Ok(())
+        })
     }
 
-    fn step<S: System + ?Sized>(
+    fn attempt<S: System + ?Sized>(
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
-        t_end: f64,
-    ) -> Result<(), Error> {
-        loop {
-            ctx.count_step(self.t)?;
-            let (h, last) = clamp_step(self.t, self.h, ctx.h_max, t_end);
-            if let Some(e) = step_too_small(self.t, h) {
-                return Err(self.nonfinite.take().unwrap_or(e));
-            }
-            let t_new = if last { t_end } else { self.t + h };
-            match self.stages(ctx, sys, h, t_new) {
-                Ok(()) => self.nonfinite = None,
-                Err(e @ Error::NonFiniteDerivative { .. }) => {
-                    self.nonfinite = Some(e);
-                    ctx.stats.nreject += 1;
-                    self.last_rejected = true;
-                    self.h = 0.25 * h;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            }
-            let err = error_norm(&self.err, &self.x, &self.x_new, ctx.rtol, ctx.atol);
-            match self.ctrl.decide(h, err) {
-                Decision::Accept(mut hnew) => {
-                    if ctx.need_dense {
-                        T::dense(h, &self.x, &self.x_new, &self.k, &mut self.d);
-                    }
-                    self.k.swap(0, 6);
-                    std::mem::swap(&mut self.x, &mut self.x_new);
-                    self.t_old = self.t;
-                    self.t = t_new;
-                    self.h_used = h;
-                    hnew = hnew.min(ctx.h_max);
-                    if self.last_rejected {
-                        hnew = hnew.min(h);
-                    }
-                    self.last_rejected = false;
-                    self.h = hnew;
-                    return Ok(());
-                }
-                Decision::Reject(hnew) => {
-                    ctx.stats.nreject += 1;
-                    self.last_rejected = true;
-                    self.h = hnew;
-                }
-            }
-        }
+        t: f64,
+        h: f64,
+        t_new: f64,
+    ) -> Result<f64, Error> {
+        self.stages(ctx, sys, t, h, t_new)?;
+        Ok(error_norm(
+            &self.err,
+            &self.x,
+            &self.x_new,
+            ctx.rtol,
+            ctx.atol,
+        ))
     }
 
-    fn t(&self) -> f64 {
-        self.t
+    fn accept<S: System + ?Sized>(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        _sys: &mut S,
+        _t: f64,
+        h: f64,
+    ) -> Result<(), Error> {
+        if ctx.need_dense {
+            T::dense(h, &self.x, &self.x_new, &self.k, &mut self.d);
+        }
+        self.k.swap(0, 6);
+        std::mem::swap(&mut self.x, &mut self.x_new);
+        Ok(())
     }
 
     fn x(&self) -> &[f64] {
         &self.x
     }
 
-    fn t_old(&self) -> f64 {
-        self.t_old
-    }
-
-    fn interpolate(&self, t: f64, out: &mut [f64]) {
-        if self.h_used == 0.0 {
-            out.copy_from_slice(&self.x);
-            return;
-        }
-        T::interpolate((t - self.t_old) / self.h_used, &self.d, out);
+    fn interpolate(&self, s: f64, out: &mut [f64]) {
+        T::interpolate(s, &self.d, out);
     }
 }

@@ -11,7 +11,7 @@
 //! DOPRI5's (Hairer's `hinit` and PI controller, β = 0.04). The tableau's
 //! order conditions are checked in this module's tests.
 
-use crate::rk54::{Pair54, Rk54};
+use crate::rk54::{Pair54, Rk54Stepper};
 
 // Nodes `c`, stage weights `a` (row 7 = the 5th-order weights `b`, FSAL),
 // the error weights `e = b - b̂` and the dense-output weights
@@ -78,7 +78,7 @@ const R74: f64 = 2.5;
 pub(crate) struct Tsit5Pair;
 
 /// Tsit5 state and workspace.
-pub(crate) type Tsit5 = Rk54<Tsit5Pair>;
+pub(crate) type Tsit5 = Rk54Stepper<Tsit5Pair>;
 
 impl Pair54 for Tsit5Pair {
     const C: [f64; 4] = [C2, C3, C4, C5];
