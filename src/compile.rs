@@ -91,24 +91,30 @@ impl RhsChecks {
     /// nonzero and finite, every block pivot above `b·ε·s`, and with static pivoting every pivot at
     /// least `τ = 0.1` times the largest candidate below it. False sends the caller to the numeric
     /// solver (partial pivoting), which also names a singular row.
+    #[inline]
     pub fn pass(&self, values: &[f64]) -> bool {
-        // `pass_with` on a slice, by iterators (no per-element bounds checks).
-        let (direct, rest) = values.split_at(self.direct);
-        let mut ok = direct
-            .iter()
-            .fold(true, |ok, &p| ok & (p > 0.0) & (p < f64::INFINITY));
-        if self.block == 0 {
-            return ok;
+        // Short-circuiting: every check passes in the hot loop (predicted branches), and a slice
+        // of the wrong length fails (the caller then solves numerically).
+        let (d, b) = (self.direct, self.block);
+        let Some(v) = values.get(..self.len()) else {
+            return false;
+        };
+        let (direct, rest) = v.split_at(d);
+        if !direct.iter().all(|&p| (p > 0.0) & (p < f64::INFINITY)) {
+            return false;
         }
-        let (pivots, rest) = rest.split_at(self.block);
-        let (scale, candidates) = (rest[0], &rest[1..1 + self.candidates]);
-        let tiny = scale * (f64::EPSILON * self.block as f64);
-        ok &= scale < f64::INFINITY;
-        ok &= pivots.iter().fold(true, |ok, &p| ok & (p > tiny));
-        pivots
-            .iter()
-            .zip(candidates)
-            .fold(ok, |ok, (&p, &c)| ok & (p >= PIVOT_THRESHOLD * c))
+        if b == 0 {
+            return true;
+        }
+        let (pivots, rest) = rest.split_at(b);
+        let (scale, candidates) = (rest[0], &rest[1..]);
+        let tiny = scale * (f64::EPSILON * b as f64);
+        scale < f64::INFINITY
+            && pivots.iter().all(|&p| p > tiny)
+            && pivots
+                .iter()
+                .zip(candidates)
+                .all(|(&p, &q)| p >= PIVOT_THRESHOLD * q)
     }
 
     /// [`RhsChecks::pass`] reading check `i` as `value(i)` (one lane of a two-lane output).

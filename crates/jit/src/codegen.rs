@@ -562,7 +562,9 @@ impl<'b> Emitter<'_, 'b, '_> {
     /// code, so each result is what the two-lane kernel computes for that argument.
     fn paired(&mut self, inst: Inst, a: CValue, b: CValue) -> Result<Vec<(CValue, CValue)>> {
         let kind = PairKind::of(inst).ok_or_else(|| codegen_err("only calls pair"))?;
-        let x = self.b.ins().scalar_to_vector(types::F64X2, a);
+        // [a, b] as a splat of `a` with lane 1 replaced: two instructions on x86-64 (a shuffle and
+        // `vmovlhps`), where `scalar_to_vector` first zeroes the register.
+        let x = self.b.ins().splat(types::F64X2, a);
         let x = self.b.ins().insertlane(x, b, 1);
         if kind.inline() {
             let saved = self.lanes;

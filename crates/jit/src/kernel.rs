@@ -1,8 +1,8 @@
-//! Compiled kernels: the JIT module that owns the machine code, the safe calling wrappers, and the
-//! evaluators for hot loops.
+//! Compiled kernels: the JIT module that owns the machine code and the safe, checked calling
+//! wrappers (the evaluators for hot loops are in `evaluator.rs`).
 //!
-//! This module (with the function-pointer cast at compile time) is the crate's only `unsafe`
-//! boundary: calling compiled code and freeing it.
+//! This module and `evaluator.rs` (with the function-pointer cast at compile time) are the crate's
+//! only `unsafe` boundary: calling compiled code, freeing it, and the evaluators' raw buffers.
 
 use std::ptr;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
@@ -16,6 +16,7 @@ use sinew_sym::Arena;
 
 use crate::codegen::{Lanes, Mode, PairKind, Plan, codegen_err, define, define_pair_helper, plan};
 use crate::error::{JitError, Result};
+use crate::evaluator::{Evaluator, EvaluatorX2};
 use crate::interp::check_arrays;
 use crate::ir::{ArrayDecl, Function, Ir};
 use crate::math;
@@ -374,47 +375,22 @@ impl Kernel {
 
     /// An evaluator with zeroed buffers for this kernel.
     pub fn evaluator(&self) -> Evaluator {
-        let ir = &self.inner.ir;
-        Evaluator {
-            kernel: self.clone(),
-            inputs: ir
-                .inputs()
-                .iter()
-                .map(|d| vec![0.0; d.len].into())
-                .collect(),
-            outputs: ir
-                .outputs()
-                .iter()
-                .map(|d| vec![0.0; d.len].into())
-                .collect(),
-            cache: vec![0.0; ir.cache_len()].into(),
-            scratch: vec![0.0; self.inner.scratch_len].into(),
-            stale: true,
-        }
+        Evaluator::new(self.clone())
     }
 
     /// A two-lane evaluator with zeroed buffers, or [`JitError::NoX2Variant`].
     pub fn evaluator_x2(&self) -> Result<EvaluatorX2> {
-        if !self.has_x2() {
-            return Err(JitError::NoX2Variant);
-        }
-        let ir = &self.inner.ir;
-        Ok(EvaluatorX2 {
-            kernel: self.clone(),
-            inputs: ir
-                .inputs()
-                .iter()
-                .map(|d| vec![[0.0; 2]; d.len].into())
-                .collect(),
-            outputs: ir
-                .outputs()
-                .iter()
-                .map(|d| vec![[0.0; 2]; d.len].into())
-                .collect(),
-            cache: vec![[0.0; 2]; ir.cache_len()].into(),
-            scratch: vec![[0.0; 2]; self.inner.scratch_len].into(),
-            stale: true,
-        })
+        EvaluatorX2::new(self.clone())
+    }
+
+    /// The scalar prelude's and main function's chunks.
+    pub(crate) fn chunks_scalar(&self) -> (&[RawKernelFn], &[RawKernelFn]) {
+        (&self.inner.prelude, &self.inner.main)
+    }
+
+    /// The two-lane prelude's and main function's chunks (empty without the variant).
+    pub(crate) fn chunks_x2(&self) -> (&[RawKernelFn], &[RawKernelFn]) {
+        (&self.inner.prelude_x2, &self.inner.main_x2)
     }
 }
 
@@ -423,9 +399,6 @@ const STACK_BUFFER: usize = 256;
 
 /// Up to this many arrays the pointer tables live on the stack.
 const STACK_TABLE: usize = 16;
-
-/// Table size of the evaluator's hot path (inputs + cache, outputs).
-const HOT_TABLE: usize = 8;
 
 /// Calls `f` with a pointer to a table holding `ptrs` (on the stack when short).
 fn with_table<T, R>(
@@ -500,223 +473,14 @@ impl<I: Iterator> Iterator for ExactChain<I> {
 }
 impl<I: Iterator> ExactSizeIterator for ExactChain<I> {}
 
-/// Owned, correctly sized buffers for repeated evaluation without checks.
-///
-/// Write inputs with [`Evaluator::input_mut`] (or [`Evaluator::set_input`]), call
-/// [`Evaluator::run`], read [`Evaluator::output`]. Writing a constant (parameter) array marks the
-/// cache stale; the next `run` recomputes it first. `Send`: give each thread its own evaluator of a
-/// shared [`Kernel`].
-pub struct Evaluator {
-    kernel: Kernel,
-    inputs: Vec<Box<[f64]>>,
-    outputs: Vec<Box<[f64]>>,
-    cache: Box<[f64]>,
-    scratch: Box<[f64]>,
-    stale: bool,
-}
-
-impl Evaluator {
-    /// The kernel evaluated.
-    pub fn kernel(&self) -> &Kernel {
-        &self.kernel
-    }
-
-    /// Input array `i` (panics if out of range).
-    pub fn input(&self, i: usize) -> &[f64] {
-        &self.inputs[i]
-    }
-
-    /// Input array `i` for writing (panics if out of range). Marks the parameter cache stale if the
-    /// array is constant.
-    pub fn input_mut(&mut self, i: usize) -> &mut [f64] {
-        self.stale |= self.kernel.inner.ir.inputs()[i].constant;
-        &mut self.inputs[i]
-    }
-
-    /// Copies `values` into input array `i`, checking the length.
-    pub fn set_input(&mut self, i: usize, values: &[f64]) -> Result<()> {
-        let d = &self.kernel.inner.ir.inputs()[i];
-        if values.len() != d.len {
-            return Err(JitError::ArrayLength {
-                array: d.name.clone(),
-                expected: d.len,
-                got: values.len(),
-            });
-        }
-        self.input_mut(i).copy_from_slice(values);
-        Ok(())
-    }
-
-    /// Output array `j` as of the last [`Evaluator::run`] (panics if out of range).
-    pub fn output(&self, j: usize) -> &[f64] {
-        &self.outputs[j]
-    }
-
-    /// Evaluates: the prelude if a parameter array changed since the last run, then the main
-    /// function. No checks: the buffers were sized at construction.
-    pub fn run(&mut self) {
-        if !self.stale && self.inputs.len() < HOT_TABLE && self.outputs.len() <= HOT_TABLE {
-            self.run_hot(None, None);
-            return;
-        }
-        self.run_cold();
-    }
-
-    /// [`Evaluator::run`] reading input array `input` from `values` instead of this evaluator's
-    /// buffer and writing output array `output` into `dst`: no copies in or out (the hot loop
-    /// of an integrator). Panics if an index is out of range or a slice has the wrong length.
-    pub fn run_io(&mut self, input: usize, values: &[f64], output: usize, dst: &mut [f64]) {
-        let ir = &self.kernel.inner.ir;
-        assert_eq!(values.len(), ir.inputs()[input].len, "input array length");
-        assert_eq!(dst.len(), ir.outputs()[output].len, "output array length");
-        let constant = ir.inputs()[input].constant;
-        if !self.stale
-            && !constant
-            && self.inputs.len() < HOT_TABLE
-            && self.outputs.len() <= HOT_TABLE
-        {
-            self.run_hot(Some((input, values)), Some((output, dst)));
-            return;
-        }
-        // a parameter array (the cache must be recomputed) or the general path: by copies
-        self.input_mut(input).copy_from_slice(values);
-        self.run();
-        dst.copy_from_slice(&self.outputs[output]);
-    }
-
-    /// The main function on valid cache, with pointer tables on the stack; `input`/`output`
-    /// replace one buffer each (lengths checked by the caller).
-    fn run_hot(&mut self, input: Option<(usize, &[f64])>, output: Option<(usize, &mut [f64])>) {
-        let mut it = [ptr::null::<f64>(); HOT_TABLE];
-        for (slot, a) in it.iter_mut().zip(&self.inputs) {
-            *slot = a.as_ptr();
-        }
-        it[self.inputs.len()] = self.cache.as_ptr();
-        if let Some((i, v)) = input {
-            it[i] = v.as_ptr();
-        }
-        let mut ot = [ptr::null_mut::<f64>(); HOT_TABLE];
-        for (slot, a) in ot.iter_mut().zip(&mut self.outputs) {
-            *slot = a.as_mut_ptr();
-        }
-        if let Some((j, d)) = output {
-            ot[j] = d.as_mut_ptr();
-        }
-        let scratch = self.scratch.as_mut_ptr();
-        for chunk in &self.kernel.inner.main {
-            // SAFETY: as for `run`: every table entry points at an array of the declared length
-            // (this evaluator's buffers, never resized, or the caller's slices, checked), the
-            // cache is valid (not stale), and no output overlaps an input (`dst` is a unique
-            // borrow, distinct from every buffer here and from `values`).
-            unsafe { chunk(it.as_ptr(), ot.as_ptr(), scratch) }
-        }
-    }
-
-    /// The general path: the prelude first if the cache is stale, tables of any size.
-    fn run_cold(&mut self) {
-        let k = &self.kernel.inner;
-        let prelude: &[RawKernelFn] = if self.stale { &k.prelude } else { &[] };
-        self.stale = false;
-        let ins = self.inputs.iter().map(|a| a.as_ptr());
-        let outs = self.outputs.iter_mut().map(|a| a.as_mut_ptr());
-        // SAFETY: the buffers were allocated with the declared lengths and are never resized; the
-        // cache is only valid after the prelude ran, which `stale` (initially true) guarantees.
-        unsafe {
-            run(
-                prelude,
-                &k.main,
-                ins,
-                &mut self.cache,
-                &mut self.scratch,
-                outs,
-            )
-        };
-    }
-}
-
-/// Owned two-lane buffers: element `k` of every array is `[lane0, lane1]`.
-///
-/// Each lane has its own parameter cache entry, so the lanes may use different parameters.
-pub struct EvaluatorX2 {
-    kernel: Kernel,
-    inputs: Vec<Box<[[f64; 2]]>>,
-    outputs: Vec<Box<[[f64; 2]]>>,
-    cache: Box<[[f64; 2]]>,
-    scratch: Box<[[f64; 2]]>,
-    stale: bool,
-}
-
-impl EvaluatorX2 {
-    /// The kernel evaluated.
-    pub fn kernel(&self) -> &Kernel {
-        &self.kernel
-    }
-
-    /// Input array `i` (panics if out of range).
-    pub fn input(&self, i: usize) -> &[[f64; 2]] {
-        &self.inputs[i]
-    }
-
-    /// Input array `i` for writing (panics if out of range); marks the cache stale if constant.
-    pub fn input_mut(&mut self, i: usize) -> &mut [[f64; 2]] {
-        self.stale |= self.kernel.inner.ir.inputs()[i].constant;
-        &mut self.inputs[i]
-    }
-
-    /// Copies `values` into lane `lane` (0 or 1) of input array `i`, checking the length.
-    pub fn set_lane(&mut self, lane: usize, i: usize, values: &[f64]) -> Result<()> {
-        let d = &self.kernel.inner.ir.inputs()[i];
-        if values.len() != d.len {
-            return Err(JitError::ArrayLength {
-                array: d.name.clone(),
-                expected: d.len,
-                got: values.len(),
-            });
-        }
-        for (slot, &x) in self.input_mut(i).iter_mut().zip(values) {
-            slot[lane] = x;
-        }
-        Ok(())
-    }
-
-    /// Output array `j` as of the last run (panics if out of range).
-    pub fn output(&self, j: usize) -> &[[f64; 2]] {
-        &self.outputs[j]
-    }
-
-    /// Evaluates both lanes (the prelude first if a parameter array changed).
-    pub fn run(&mut self) {
-        let k = &self.kernel.inner;
-        let prelude: &[RawKernelFn] = if self.stale { &k.prelude_x2 } else { &[] };
-        self.stale = false;
-        let ins = self.inputs.iter().map(|a| a.as_ptr());
-        let outs = self.outputs.iter_mut().map(|a| a.as_mut_ptr());
-        // SAFETY: as for `Evaluator::run`, in the two-lane layout ([f64; 2] per element); an
-        // `EvaluatorX2` exists only for kernels with a two-lane variant.
-        unsafe {
-            run(
-                prelude,
-                &k.main_x2,
-                ins,
-                &mut self.cache,
-                &mut self.scratch,
-                outs,
-            )
-        };
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn assert_send_sync<T: Send + Sync>() {}
-    fn assert_send<T: Send>() {}
 
     #[test]
     fn handles_are_thread_safe() {
         assert_send_sync::<Kernel>();
-        assert_send::<Evaluator>();
-        assert_send::<EvaluatorX2>();
     }
 }

@@ -96,6 +96,7 @@ pub mod c_baseline;
 mod codegen;
 mod emit_c;
 mod error;
+mod evaluator;
 mod factor;
 mod hoist;
 mod interp;
@@ -112,8 +113,9 @@ mod vmath;
 
 pub use emit_c::emit_c;
 pub use error::{JitError, Result};
+pub use evaluator::{Evaluator, EvaluatorX2};
 pub use ir::{ArrayDecl, F64, Function, Inst, Ir, OpCounts, OpKind, Value};
-pub use kernel::{CompileOptions, DEFAULT_CHUNK, Evaluator, EvaluatorX2, Kernel, RawKernelFn};
+pub use kernel::{CompileOptions, DEFAULT_CHUNK, Kernel, RawKernelFn};
 pub use lower::{LowerOptions, MAX_FLOAT_POWI, host_has_fma, lower};
 pub use op::{BinaryOp, MathFn, MathFn2, UnaryOp, maximum, minimum};
 pub use spec::{CACHE_NAME, InputArray, KernelSpec, OutputArray};

@@ -8,7 +8,9 @@ use crate::factor::factor_products;
 use crate::hoist::hoist;
 use crate::ir::{ArrayDecl, Function, Ir, Value};
 use crate::op::{BinaryOp, MathFn, MathFn2, UnaryOp};
-use crate::passes::{contract, dce, fold_negations, merge_sincos, pair_calls, schedule};
+use crate::passes::{
+    contract, dce, fold_negations, fold_reciprocals, merge_sincos, pair_calls, schedule,
+};
 use crate::rewrite::Builder;
 use crate::spec::KernelSpec;
 
@@ -30,7 +32,8 @@ pub struct LowerOptions {
     /// ([`Inst::MulAdd`](crate::Inst::MulAdd), see the `passes` module). Default: true when this
     /// CPU has a hardware FMA ([`host_has_fma`]; x86-64 FMA3, always on AArch64). Each fused
     /// operation rounds once instead of twice (at least as accurate) and costs one instruction
-    /// instead of two; the interpreter and the C emitter compute the same `fma`, so kernels stay
+    /// instead of two. In the same spirit, each `a·(1/x)` whose reciprocal has no other use becomes
+    /// `a/x` (one division, one rounding). The interpreter and the C emitter compute the same, so kernels stay
     /// bit-identical to them, but results differ in the last bits from an uncontracted lowering
     /// and so between machines with and without FMA. False for reproducibility across machines.
     pub contract: bool,
@@ -137,7 +140,7 @@ pub fn lower(arena: &Arena, spec: &KernelSpec, options: &LowerOptions) -> Result
     let ir = hoist(&f, options.hoist);
     let finish = |g: &Function| {
         let g = if options.contract {
-            dce(&contract(g))
+            dce(&contract(&dce(&fold_reciprocals(g))))
         } else {
             g.clone()
         };

@@ -122,6 +122,42 @@ pub(crate) fn fold_negations(f: &Function) -> Function {
     finish(f, b, |v| map[v.index()])
 }
 
+/// `a·(1/x) → a/x` when the reciprocal has no other use: one division instead of a division and a
+/// product, no `1.0` to materialize for it, and one rounding instead of two (so the quotient is
+/// the correctly rounded `a/x`, as C code written `a/x` computes). Runs after hoisting, so a
+/// reciprocal of parameters stays a cached value times `a`. Leaves the reciprocal dead (run
+/// [`dce`] after).
+pub(crate) fn fold_reciprocals(f: &Function) -> Function {
+    let uses = use_counts(f);
+    let mut b = Builder::new();
+    let mut map: Vec<Value> = Vec::with_capacity(f.insts.len());
+    // `Some(x)` when value `v` is `1/x` used once.
+    let reciprocal = |v: Value| match f.insts[v.index()] {
+        Inst::Binary(BinaryOp::Div, one, x)
+            if uses[v.index()] == 1
+                && matches!(f.insts[one.index()], Inst::Const(F64(c)) if c == 1.0) =>
+        {
+            Some(x)
+        }
+        _ => None,
+    };
+    for inst in &f.insts {
+        let mut new = inst.map_args(|a| map[a.index()]);
+        if let Inst::Binary(BinaryOp::Mul, p, q) = *inst {
+            let folded = match (reciprocal(q), reciprocal(p)) {
+                (Some(x), _) => Some((p, x)),
+                (None, Some(x)) => Some((q, x)),
+                _ => None,
+            };
+            if let Some((a, x)) = folded {
+                new = Inst::Binary(BinaryOp::Div, map[a.index()], map[x.index()]);
+            }
+        }
+        map.push(b.push(new));
+    }
+    finish(f, b, |v| map[v.index()])
+}
+
 /// Merges `sin x` and `cos x` of the same `x` into one `sincos x`, placed where the first of the two
 /// was. Run after [`dce`] (both calls must be live).
 pub(crate) fn merge_sincos(f: &Function) -> Function {

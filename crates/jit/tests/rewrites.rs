@@ -337,3 +337,42 @@ fn single_use_products_contract_into_fma() {
         "the unfused value, for contrast"
     );
 }
+
+#[test]
+fn single_use_reciprocals_fold_into_divisions() {
+    let a = Arena::new();
+    let [x, y, z] = ["x", "y", "z"].map(|s| a.symbol(s));
+    let lowered = |contract: bool, outs: &[Expr]| {
+        let spec = KernelSpec::new("k")
+            .input("x", [x, y, z])
+            .output("y", outs.iter().copied());
+        let options = LowerOptions {
+            contract,
+            ..LowerOptions::default()
+        };
+        Ir::lower_with(&a, &spec, &options).unwrap()
+    };
+    // x·y⁻¹: one division x/y, no product, no constant 1.
+    let q = a.mul(x, a.powi(y, -1));
+    let ir = lowered(true, &[q]);
+    assert_eq!((count(&ir, "fdiv"), count(&ir, "fmul")), (1, 0), "{ir}");
+    assert!(!ir.main().to_string().contains("fconst"), "{ir}");
+    // Rounded once: the quotient is the correctly rounded x/y, bit for bit.
+    for (xv, yv) in [(5.0, 3.0), (1.0, 49.0), (7.0, 10.0), (1e300, 3e-10)] {
+        let mut out = [0.0];
+        ir.eval(&[&[xv, yv, 0.0]], &mut [&mut out]).unwrap();
+        assert_eq!(out[0].to_bits(), (xv / yv).to_bits(), "{xv}/{yv}");
+    }
+    assert_ne!(
+        49.0 * (1.0 / 49.0),
+        1.0,
+        "two roundings differ here, for contrast"
+    );
+    // A reciprocal with a second use stays (the division would be computed twice).
+    let r = a.powi(y, -1);
+    let ir = lowered(true, &[a.mul(x, r), a.mul(z, r)]);
+    assert_eq!((count(&ir, "fdiv"), count(&ir, "fmul")), (1, 2), "{ir}");
+    // Without contraction the lowering stays bit-identical to the symbolic interpreter: x·(1/y).
+    let ir = lowered(false, &[q]);
+    assert_eq!((count(&ir, "fdiv"), count(&ir, "fmul")), (1, 1), "{ir}");
+}
