@@ -153,8 +153,11 @@ def explicit_rhs(model, parameter_values=None):
     return assignments, xdot
 
 
-# rtol values of the tolerance scans (atol = rtol / 100); 1e-6 with 1e-8 is Sinew's default.
-RTOLS = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
+# rtol values of the tolerance scans (atol = rtol / 100), one 1-2-5 grid for every tool, so that
+# comparisons at equal accuracy pick from equally fine work-precision curves; 1e-6 with 1e-8 is
+# Sinew's default.
+RTOLS = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8,
+         2e-8, 1e-8)
 
 
 def arguments(doc):

@@ -8,8 +8,9 @@ trajectory (``tests/data/arm_lever_checks.json``) and Sinew's speed-up ratios::
     pip install sympy scipy numpy casadi pydiffsol
     python3 benches/compare/run_all.py [--repeat N] [--skip-scipy]
 
-Sinew: DOPRI5, Tsit5 and DOP853 on SymPy's export and on the natively derived model (``@tutorial``) at
-each tolerance; its time is ``sinew bench``'s median of 21 warm in-process runs of ``sinew::simulate``
+Every tool runs at each tolerance of one 1-2-5 grid, ``rtol`` 1e-3 … 1e-8 with ``atol = rtol / 100``
+(``arm_lever_model.RTOLS``). Sinew: DOPRI5, Tsit5 and DOP853 on SymPy's export and on the natively
+derived model (``@tutorial``); its time is ``sinew bench``'s median of 21 warm in-process runs of ``sinew::simulate``
 (states only, dense output at the 301 samples; parsing and compiling excluded, as the other tools'
 model building is), its error from one ``sinew simulate``. The ratios compare Sinew with each tool
 at the fastest run whose error is ≤ 1e-5 (Sinew at its own fastest such run), at equal
@@ -40,7 +41,7 @@ def python(script, *args):
     return out
 
 
-SINEW_RTOLS = (1e-3, 1e-4, 3e-5, 2e-5, 1e-5, 1e-6, 1e-7, 1e-8)
+SINEW_RTOLS = alm.RTOLS
 SINEW_MODELS = (('sinew dopri5', str(alm.MODEL), 'dopri5'), ('sinew native', '@tutorial', 'dopri5'),
                 ('sinew tsit5', str(alm.MODEL), 'tsit5'),
                 ('sinew native tsit5', '@tutorial', 'tsit5'),

@@ -105,16 +105,21 @@ impl PairKind {
         }
     }
 
-    /// True for the kinds a kernel evaluates inline rather than by calling the helper: `exp` and
-    /// `log`. Measured on the tutorial `(M, F)` kernel (4 `exp` pairs, 2 `sincos`, 1 `log`, 1
-    /// `tanh`; interleaved minima against SymPy's C, `examples`-style harness on
-    /// `benches/tutorial_kernel.rs`'s inputs): every kind inline 0.807×, `exp` and `log` inline
-    /// 0.821×, `exp` only 0.830×, none 0.854×; Cranelift time about 4.4, 3.6, 3.4 and 2.6 ms.
-    /// The others' inline code costs more compile time than it saves at run time. Neither inline
-    /// kind has a library fallback; one that had would call the library from its cold path
-    /// directly, as the two-lane kernels do.
+    /// True for the kinds a kernel evaluates inline rather than by calling the helper: `exp`,
+    /// `log` and `tanh`. Measured on the tutorial `(M, F)` kernel (4 `exp` pairs, 2 `sincos`, 1
+    /// `log`, 1 `tanh`), an earlier build with Cranelift's `speed` level (interleaved minima
+    /// against SymPy's C): every kind inline 0.807×, `exp` and `log` inline 0.821×, `exp` only
+    /// 0.830×, none 0.854×; Cranelift time about 4.4, 3.6, 3.4 and 2.6 ms. With `opt_level =
+    /// none` (see `kernel.rs`) and callgrind per evaluation: `exp`+`log` 1708 instructions,
+    /// `tanh` also 1678 (+0.27 ms of Cranelift), `sincos` also 1639 (+1.0 ms more, which would
+    /// take the kernel's lower + compile to the 5 ms budget). `sincos` and `asinh` stay helpers.
+    /// No inline kind has a library fallback (`sin`/`cos` of huge arguments); one that had would
+    /// call the library from its cold path directly, as the two-lane kernels do.
     fn inline(self) -> bool {
-        matches!(self, PairKind::Call(MathFn::Exp | MathFn::Log))
+        matches!(
+            self,
+            PairKind::Call(MathFn::Exp | MathFn::Log | MathFn::Tanh)
+        )
     }
 
     /// The kind of every pairable instruction of `f` (with repeats).

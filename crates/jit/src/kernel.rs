@@ -135,7 +135,13 @@ fn isa(verifier: bool) -> Result<OwnedTargetIsa> {
             let set = |fb: &mut settings::Builder, k: &str, v: &str| {
                 fb.set(k, v).map_err(|e| format!("setting {k}={v}: {e}"))
             };
-            set(&mut fb, "opt_level", "speed")?;
+            // `none`: no e-graph pass. The IR arrives with its values computed once, constants
+            // pooled and folded, negations and products fused and the instructions scheduled for
+            // register pressure; the e-graph found nothing to remove and re-placed loads and
+            // constants (live longer, more spills). Measured on the tutorial model (callgrind):
+            // `(M, F)` 1749 -> 1708 instructions per evaluation, its Cranelift time -17%, the
+            // results bit for bit the same.
+            set(&mut fb, "opt_level", "none")?;
             set(
                 &mut fb,
                 "enable_verifier",

@@ -39,8 +39,9 @@
 //! - [`Ir::lower`] / [`lower`]: SSA [`Function`]s in topological order. The *prelude* computes every
 //!   value that depends only on constant arrays (and is needed by the main function) into a cache
 //!   of [`Ir::cache_len`] doubles; the *main* function takes the input arrays plus the cache.
-//! - [`Kernel::from_ir`] compiles both with Cranelift (`opt_level=speed`, verifier on in debug
-//!   builds); huge functions are cut into chunks ([`CompileOptions::chunk`]) exchanging values
+//! - [`Kernel::from_ir`] compiles both with Cranelift (`opt_level=none`: the IR is already
+//!   optimized, and Cranelift's e-graph pass only moved loads and constants, costing spills and
+//!   17% of the compile time, see `kernel.rs`; verifier on in debug builds); huge functions are cut into chunks ([`CompileOptions::chunk`]) exchanging values
 //!   through a scratch buffer. Machine-level signature: [`RawKernelFn`].
 //! - Calling: [`Kernel::eval`] checks counts and lengths and runs prelude + main;
 //!   [`Evaluator`] owns buffers sized once and runs with no checks, rerunning the prelude only
