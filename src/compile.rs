@@ -117,28 +117,37 @@ impl RhsChecks {
                 .all(|(&p, &q)| p >= PIVOT_THRESHOLD * q)
     }
 
-    /// [`RhsChecks::pass`] reading check `i` as `value(i)` (one lane of a two-lane output).
-    /// Plain float compares (NaN fails every one), combined without branches: this runs once per
-    /// right-hand side.
+    /// [`RhsChecks::pass`] for both lanes of a two-lane checks output (element `i` is
+    /// `[lane0, lane1]`). Plain float compares (NaN fails every one), combined without branches:
+    /// this runs once per two-lane right-hand side.
     #[inline]
-    pub fn pass_with(&self, value: impl Fn(usize) -> f64) -> bool {
+    pub fn pass_lanes(&self, values: &[[f64; 2]]) -> [bool; 2] {
         let (d, b) = (self.direct, self.block);
-        let mut ok = true;
-        for i in 0..d {
-            let p = value(i);
-            ok &= (p > 0.0) & (p < f64::INFINITY);
+        let Some(v) = values.get(..self.len()) else {
+            return [false; 2];
+        };
+        let mut ok = [true; 2];
+        let (direct, rest) = v.split_at(d);
+        for p in direct {
+            for (ok, &p) in ok.iter_mut().zip(p) {
+                *ok &= (p > 0.0) & (p < f64::INFINITY);
+            }
         }
         if b == 0 {
             return ok;
         }
-        let scale = value(d + b);
-        let tiny = scale * (f64::EPSILON * b as f64);
-        ok &= scale < f64::INFINITY;
-        for i in d..d + b {
-            ok &= value(i) > tiny;
-        }
-        for k in 0..self.candidates {
-            ok &= value(d + k) >= PIVOT_THRESHOLD * value(d + b + 1 + k);
+        let (pivots, rest) = rest.split_at(b);
+        let (scale, candidates) = (rest[0], &rest[1..]);
+        for lane in 0..2 {
+            let tiny = scale[lane] * (f64::EPSILON * b as f64);
+            let mut pass = scale[lane] < f64::INFINITY;
+            for p in pivots {
+                pass &= p[lane] > tiny;
+            }
+            for (p, c) in pivots.iter().zip(candidates) {
+                pass &= p[lane] >= PIVOT_THRESHOLD * c[lane];
+            }
+            ok[lane] &= pass;
         }
         ok
     }
@@ -434,7 +443,7 @@ impl CompiledModel {
 mod tests {
     use super::*;
 
-    /// The slice and per-lane forms of the pivot test agree on every mix of ordinary, tiny, zero,
+    /// The scalar and two-lane forms of the pivot test agree on every mix of ordinary, tiny, zero,
     /// infinite and NaN check values, and each test rejects what it should.
     #[test]
     fn pivot_checks_agree_and_reject() {
@@ -452,8 +461,12 @@ mod tests {
             for &s in &specials {
                 let mut v = good;
                 v[i] = s;
-                let (a, b) = (c.pass(&v), c.pass_with(|k| v[k]));
-                assert_eq!(a, b, "{v:?}");
+                // lane 0 sees this case, lane 1 the good values, and the other way round
+                let mixed: Vec<[f64; 2]> = v.iter().zip(&good).map(|(&x, &g)| [x, g]).collect();
+                let flipped: Vec<[f64; 2]> = mixed.iter().map(|&[x, g]| [g, x]).collect();
+                let a = c.pass(&v);
+                assert_eq!(c.pass_lanes(&mixed), [a, true], "{v:?}");
+                assert_eq!(c.pass_lanes(&flipped), [true, a], "{v:?}");
                 seen_fail += usize::from(!a);
             }
         }

@@ -1,8 +1,10 @@
 //! Two runs of one model integrated together, each right-hand side one call of the two-lane
 //! (`f64x2`) rhs kernel: the sweep path that fills both halves of a SIMD register.
 //!
-//! The pair is one system of dimension `2n`, `[x_a; x_b]`, so the explicit integrators run it
-//! unchanged: both runs take the same steps. The step-size control uses the RMS norm over all `2n`
+//! The pair is one system of dimension `2n` with the two states interleaved, `[a_1, b_1, a_2, b_2,
+//! …]`: the kernel's two-lane layout, so the integrator's state is the kernel's input and its
+//! derivative the kernel's output, with no copies. The explicit integrators run it unchanged:
+//! both runs take the same steps. The step-size control uses the RMS norm over all `2n`
 //! components; with the tolerances divided by `√2` a step accepted for the pair satisfies each run's
 //! own tolerance (`‖e‖²_pair = (‖e_a‖² + ‖e_b‖²)` in the scaled norm), so each run is at least as
 //! accurate as it would be alone, at the price of the smaller of the two step sequences. The two
@@ -28,6 +30,9 @@ struct PairSystem<'a> {
     schedules: [InputSchedule; 2],
     /// Scalar systems for a lane whose in-kernel solve fails its pivot checks.
     fallback: [ModelSystem<'a>; 2],
+    /// One lane's state and derivative, de-interleaved for its fallback.
+    lane_x: Vec<f64>,
+    lane_dx: Vec<f64>,
 }
 
 impl<'a> PairSystem<'a> {
@@ -42,6 +47,8 @@ impl<'a> PairSystem<'a> {
                 ModelSystem::new(model, &model.parameter_values, zero()),
                 ModelSystem::new(model, &model.parameter_values, zero()),
             ],
+            lane_x: vec![0.0; model.n_states()],
+            lane_dx: vec![0.0; model.n_states()],
         })
     }
 
@@ -73,25 +80,25 @@ impl System for PairSystem<'_> {
     }
 
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
-        let n = self.model.n_states();
+        // the state is interleaved, `[a_1, b_1, a_2, b_2, …]`: the kernel's own two-lane layout
+        let (x2, _) = x.as_chunks::<2>();
+        let (dx2, _) = dx.as_chunks_mut::<2>();
         self.ev.input_mut(0)[0] = [t, t];
-        for (i, v) in self.ev.input_mut(1).iter_mut().enumerate() {
-            *v = [x[i], x[n + i]];
-        }
-        self.ev.run();
+        self.ev.run_io(1, x2, 0, dx2);
         let checks = self.model.rhs_checks;
-        for lane in 0..2 {
-            let ok = checks.is_empty() || {
-                let c = self.ev.output(1);
-                checks.pass_with(|i| c[i][lane])
-            };
-            let out = &mut dx[lane * n..(lane + 1) * n];
-            if ok {
-                for (d, v) in out.iter_mut().zip(self.ev.output(0)) {
-                    *d = v[lane];
-                }
-            } else {
-                self.fallback[lane].rhs(t, &x[lane * n..(lane + 1) * n], out);
+        if checks.is_empty() {
+            return;
+        }
+        let ok = checks.pass_lanes(self.ev.output(1));
+        for lane in (0..2).filter(|&l| !ok[l]) {
+            // rare: this lane's in-kernel solve failed its pivot checks; solve it numerically
+            let (xs, ds) = (&mut self.lane_x, &mut self.lane_dx);
+            for (s, v) in xs.iter_mut().zip(x2.iter()) {
+                *s = v[lane];
+            }
+            self.fallback[lane].rhs(t, xs, ds);
+            for (v, &d) in dx.as_chunks_mut::<2>().0.iter_mut().zip(ds.iter()) {
+                v[lane] = d;
             }
         }
     }
@@ -172,7 +179,6 @@ impl<'a> PairSimulator<'a> {
     /// The paired integration, or `None` if it failed.
     fn paired(&mut self, rs: [&Resolved; 2], opts: &SimOptions) -> Option<[Trajectory; 2]> {
         let model = self.model;
-        let n = model.n_states();
         self.sys.reset(rs);
         let (t0, t1) = (rs[0].t0, rs[0].t1);
         let mut stops: Vec<f64> = rs
@@ -181,7 +187,12 @@ impl<'a> PairSimulator<'a> {
             .collect();
         stops.sort_by(f64::total_cmp);
         stops.dedup();
-        let x0: Vec<f64> = rs[0].x0.iter().chain(&rs[1].x0).copied().collect();
+        let x0: Vec<f64> = rs[0]
+            .x0
+            .iter()
+            .zip(&rs[1].x0)
+            .flat_map(|(&a, &b)| [a, b])
+            .collect();
         let shrink = std::f64::consts::FRAC_1_SQRT_2;
         let mut options = Options::new(opts.method)
             .rtol(opts.rtol * shrink)
@@ -201,7 +212,7 @@ impl<'a> PairSimulator<'a> {
             t: solution.t.clone(),
             x: solution
                 .states()
-                .map(|s| s[lane * n..(lane + 1) * n].to_vec())
+                .map(|s| s.iter().skip(lane).step_by(2).copied().collect())
                 .collect(),
             outputs: Vec::new(),
             stats: solution.stats,

@@ -79,3 +79,52 @@ fn the_trajectory_is_exact_through_the_fallback() {
         assert!((x[2] - want).abs() <= 1e-8, "y2({t}) = {} vs {want}", x[2]);
     }
 }
+
+/// Two runs paired on the two-lane kernel (`PairSimulator`), from `s(0) = 0` and `s(0) = 8`: each
+/// lane leaves the kernel's solve for the numeric one at its own time (`t > 10` and `t > 2`), and
+/// both stay within 1e-8 of their exact solutions `y1 = y2 = ln((1 + s(0) + t) / (1 + s(0)))`, the
+/// bound of the single run above (the pair runs at tolerances tightened by √2).
+#[test]
+fn paired_runs_fall_back_lane_by_lane() {
+    let c = model();
+    let t_eval: Vec<f64> = (0..=40).map(f64::from).collect();
+    let scenario = |s0: f64| Scenario {
+        t_span: Some([0.0, 40.0]),
+        t_eval: Some(t_eval.clone()),
+        initial_state: Some(vec![s0, 0.0, 0.0]),
+        ..Default::default()
+    };
+    let (a, b) = (scenario(0.0), scenario(8.0));
+    let opts = SimOptions {
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..SimOptions::default()
+    };
+    let mut pair = sinew::PairSimulator::new(&c).expect("two-lane kernel");
+    let runs = pair
+        .simulate([&a, &b], &opts)
+        .map(|r| r.expect("integrates"));
+    // integrated as a pair (both lanes report the pair's one step sequence), not redone alone
+    assert_eq!(runs[0].stats, runs[1].stats);
+    for (traj, s0) in runs.into_iter().zip([0.0, 8.0]) {
+        assert_eq!(traj.t.len(), 41, "paired on the shared samples");
+        for (t, x) in traj.t.iter().zip(&traj.x) {
+            let want = ((1.0 + s0 + t) / (1.0 + s0)).ln();
+            assert!(
+                (x[0] - (s0 + t)).abs() <= 1e-9,
+                "s0 {s0}: s({t}) = {}",
+                x[0]
+            );
+            assert!(
+                (x[1] - want).abs() <= 1e-8,
+                "s0 {s0}: y1({t}) = {} vs {want}",
+                x[1]
+            );
+            assert!(
+                (x[2] - want).abs() <= 1e-8,
+                "s0 {s0}: y2({t}) = {} vs {want}",
+                x[2]
+            );
+        }
+    }
+}

@@ -145,6 +145,52 @@ fn check_len(kernel: &Kernel, i: usize, values: &[f64]) -> Result<()> {
     Ok(())
 }
 
+impl<T> Buffers<T> {
+    /// [`Buffers::run`] with the main function's input `input` read from `values` and its output
+    /// `output` written to `dst` (the table entries restored after).
+    ///
+    /// # Safety
+    /// As for [`Buffers::run`]; `values` and `dst` must point at arrays of the declared lengths
+    /// (in the layout of `T`), valid for the call, `dst` overlapping nothing else the kernel
+    /// reads or writes.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn run_redirected(
+        &mut self,
+        prelude: &[RawKernelFn],
+        main: &[RawKernelFn],
+        stale: bool,
+        input: usize,
+        values: *const f64,
+        output: usize,
+        dst: *mut f64,
+    ) {
+        let (in_own, out_own) = (self.in_table[input], self.out_table[output]);
+        self.in_table[input] = values;
+        self.out_table[output] = dst;
+        // SAFETY: per this function's contract.
+        unsafe { self.run(prelude, main, stale) };
+        self.in_table[input] = in_own;
+        self.out_table[output] = out_own;
+    }
+}
+
+/// The checks of a `run_io` call: panics unless input `input` has `values` elements and output
+/// `output` has `dst` elements; whether that input is constant (then it must go through the
+/// buffer, where the prelude reads it).
+fn io_input_is_constant(
+    kernel: &Kernel,
+    input: usize,
+    values: usize,
+    output: usize,
+    dst: usize,
+) -> bool {
+    let ir = kernel.ir();
+    let decl = &ir.inputs()[input];
+    assert_eq!(values, decl.len, "input array length");
+    assert_eq!(dst, ir.outputs()[output].len, "output array length");
+    decl.constant
+}
+
 /// Owned, correctly sized buffers for repeated evaluation without checks.
 ///
 /// Write inputs with [`Evaluator::input_mut`] (or [`Evaluator::set_input`]), call
@@ -211,11 +257,7 @@ impl Evaluator {
     /// buffer and writing output array `output` into `dst`: no copies in or out (the hot loop
     /// of an integrator). Panics if an index is out of range or a slice has the wrong length.
     pub fn run_io(&mut self, input: usize, values: &[f64], output: usize, dst: &mut [f64]) {
-        let ir = self.kernel.ir();
-        let decl = &ir.inputs()[input];
-        assert_eq!(values.len(), decl.len, "input array length");
-        assert_eq!(dst.len(), ir.outputs()[output].len, "output array length");
-        if decl.constant {
+        if io_input_is_constant(&self.kernel, input, values.len(), output, dst.len()) {
             // a parameter array: the prelude must see it, so it goes into the buffer
             self.input_mut(input).copy_from_slice(values);
             self.run();
@@ -223,15 +265,14 @@ impl Evaluator {
             return;
         }
         let (prelude, main) = self.kernel.chunks_scalar();
-        let (in_own, out_own) = (self.bufs.in_table[input], self.bufs.out_table[output]);
-        self.bufs.in_table[input] = values.as_ptr();
-        self.bufs.out_table[output] = dst.as_mut_ptr();
+        let (v, d) = (values.as_ptr(), dst.as_mut_ptr());
         // SAFETY: as in `run`; the two redirected entries point at the caller's slices, whose
         // lengths were checked above, `dst` is a unique borrow (distinct from every buffer here
         // and from `values`), and both entries are restored before the borrows end.
-        unsafe { self.bufs.run(prelude, main, self.stale) };
-        self.bufs.in_table[input] = in_own;
-        self.bufs.out_table[output] = out_own;
+        unsafe {
+            self.bufs
+                .run_redirected(prelude, main, self.stale, input, v, output, d)
+        };
         self.stale = false;
     }
 }
@@ -286,6 +327,35 @@ impl EvaluatorX2 {
     /// Output array `j` as of the last run (panics if out of range).
     pub fn output(&self, j: usize) -> &[[f64; 2]] {
         self.bufs.outputs[j].as_slice()
+    }
+
+    /// [`EvaluatorX2::run`] reading input array `input` from `values` and writing output array
+    /// `output` into `dst`, both in the two-lane layout: no copies in or out (a pair of runs
+    /// integrated with their states interleaved). Panics if an index is out of range or a slice
+    /// has the wrong length; a constant input goes through the buffer (the prelude reads it).
+    pub fn run_io(
+        &mut self,
+        input: usize,
+        values: &[[f64; 2]],
+        output: usize,
+        dst: &mut [[f64; 2]],
+    ) {
+        if io_input_is_constant(&self.kernel, input, values.len(), output, dst.len()) {
+            self.input_mut(input).copy_from_slice(values);
+            self.run();
+            dst.copy_from_slice(self.output(output));
+            return;
+        }
+        let (prelude, main) = self.kernel.chunks_x2();
+        let (v, d) = (values.as_ptr() as *const f64, dst.as_mut_ptr() as *mut f64);
+        // SAFETY: as in `run`, in the two-lane layout; the redirected entries point at the
+        // caller's slices (lengths checked above, `dst` a unique borrow distinct from every
+        // buffer and from `values`), restored before the borrows end.
+        unsafe {
+            self.bufs
+                .run_redirected(prelude, main, self.stale, input, v, output, d)
+        };
+        self.stale = false;
     }
 
     /// Evaluates both lanes (the prelude first if a parameter array changed).

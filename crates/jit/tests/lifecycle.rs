@@ -5,7 +5,7 @@ mod common;
 use std::sync::Arc;
 
 use common::{same, synthetic, synthetic_inputs};
-use sinew_jit::{Kernel, KernelSpec};
+use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec};
 use sinew_sym::Arena;
 
 /// Resident set size in bytes, from /proc/self/statm (Linux).
@@ -211,6 +211,42 @@ fn run_io_equals_run_with_copies() {
     assert_eq!(dst, want);
     let wrong = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         ev.run_io(0, &[1.0], 0, &mut [0.0; 2]);
+    }));
+    assert!(wrong.is_err());
+}
+
+/// The two-lane `run_io` (interleaved state in, interleaved derivative out, no copies) gives what
+/// `run` with copies gives, bit for bit, per lane, with a different point in each lane; wrong
+/// lengths panic.
+#[test]
+fn x2_run_io_equals_run_with_copies() {
+    let (a, spec) = small_kernel(3);
+    let opts = CompileOptions {
+        x2: true,
+        ..CompileOptions::default()
+    };
+    let k = Kernel::from_ir(Ir::lower(&a, &spec).unwrap(), &opts).unwrap();
+    let mut ev = k.evaluator_x2().unwrap();
+    let mut reference = k.evaluator_x2().unwrap();
+    for e in [&mut ev, &mut reference] {
+        e.set_lane(0, 1, &[2.0]).unwrap();
+        e.set_lane(1, 1, &[-0.5]).unwrap();
+    }
+    for x in [[[0.5, -1.0], [1.5, 0.25]], [[-0.25, 4.0], [3.0, -2.0]]] {
+        let mut dst = [[0.0; 2]; 2];
+        ev.run_io(0, &x, 0, &mut dst);
+        for lane in 0..2 {
+            reference
+                .set_lane(lane, 0, &[x[0][lane], x[1][lane]])
+                .unwrap();
+        }
+        reference.run();
+        for (got, want) in dst.iter().zip(reference.output(0)) {
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
+        }
+    }
+    let wrong = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        ev.run_io(0, &[[1.0; 2]], 0, &mut [[0.0; 2]; 2]);
     }));
     assert!(wrong.is_err());
 }
