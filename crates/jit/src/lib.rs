@@ -41,8 +41,9 @@
 //!   of [`Ir::cache_len`] doubles; the *main* function takes the input arrays plus the cache.
 //! - [`Kernel::from_ir`] compiles both with Cranelift (`opt_level=none`: the IR is already
 //!   optimized, and Cranelift's e-graph pass only moved loads and constants, costing spills and
-//!   17% of the compile time, see `kernel.rs`; verifier on in debug builds); huge functions are cut into chunks ([`CompileOptions::chunk`]) exchanging values
-//!   through a scratch buffer. Machine-level signature: [`RawKernelFn`].
+//!   17% of the compile time, see `kernel.rs`; verifier on in debug builds); huge functions are
+//!   cut into chunks ([`CompileOptions::chunk`]) exchanging values through a scratch buffer.
+//!   Machine-level signature: [`RawKernelFn`].
 //! - Calling: [`Kernel::eval`] checks counts and lengths and runs prelude + main;
 //!   [`Evaluator`] owns buffers sized once and runs with no checks, rerunning the prelude only
 //!   after a constant array was written. [`EvaluatorX2`] / [`Kernel::eval_x2`] run the two-lane

@@ -85,10 +85,12 @@ impl Vm<'_, '_> {
     }
 
     /// A vector constant under a fresh constant-pool handle. With the usual deduplicating `insert`,
-    /// Cranelift's GVN merges every use of, say, `2.0` into one value live across the whole function,
-    /// which the register allocator then spills and reloads (vector constants are not
-    /// rematerialized the way `f64const` is); a handle per use keeps each constant a single-use
-    /// load next to its user, which the x86-64 backend folds into the instruction's memory operand.
+    /// every use of, say, `2.0` would be one value live across the whole function, which the
+    /// register allocator spills and reloads (vector constants are not rematerialized the way
+    /// `f64const` is); a handle per use keeps each constant a load right before its user. The
+    /// x86-64 backend of Cranelift 0.135 does not fold a `vconst` into the user's memory operand
+    /// (nor a `load` whose value feeds, even indirectly, a value used twice), so each use costs
+    /// one load instruction; a table of constants behind one base pointer measured no better.
     fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
         let mut bytes = lane_bits.to_le_bytes().to_vec();
         bytes.extend_from_slice(&lane_bits.to_le_bytes());
