@@ -235,10 +235,9 @@ fn x2_run_io_equals_run_with_copies() {
     for x in [[[0.5, -1.0], [1.5, 0.25]], [[-0.25, 4.0], [3.0, -2.0]]] {
         let mut dst = [[0.0; 2]; 2];
         ev.run_io(0, &x, 0, &mut dst);
-        for lane in 0..2 {
-            reference
-                .set_lane(lane, 0, &[x[0][lane], x[1][lane]])
-                .unwrap();
+        let [u, v] = x;
+        for (lane, point) in [[u[0], v[0]], [u[1], v[1]]].iter().enumerate() {
+            reference.set_lane(lane, 0, point).unwrap();
         }
         reference.run();
         for (got, want) in dst.iter().zip(reference.output(0)) {
