@@ -59,7 +59,7 @@ pub struct CompileOptions {
     pub inline_math: bool,
     /// Evaluate pairs of independent `exp`, `log`, `tanh`, `asinh`, `sin`, `cos` or `sincos` calls of the
     /// scalar variant as one two-lane evaluation each (default true; no effect with
-    /// [`inline_math`](Self::inline_math)): inline for `exp` and `log`, for the other kinds a
+    /// [`inline_math`](Self::inline_math)): inline for `exp`, `log` and `tanh`, for the other kinds a
     /// call of a two-lane helper that clobbers no register (compiled once per process, on the
     /// first kernel that needs it). Paired results are within 2 ulp of Rust's `f64`
     /// functions, as inline ones are; with this off the scalar variant is bit-identical to
