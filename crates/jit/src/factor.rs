@@ -140,7 +140,7 @@ pub(crate) fn factor_products(f: &Function, hoist: bool) -> Function {
 
     // Emission in the original order; extracted values on first use.
     let mut e = Emitter {
-        b: Builder::new(),
+        b: Builder::with_capacity(n),
         map: vec![None; n],
         virt: vec![None; defs.len()],
         depth: Vec::new(),
@@ -215,8 +215,11 @@ fn pairs_with(l: &[u32], z: u32, out: &mut Vec<(u32, u32)>) {
 /// pair occurs in two lists or more, the most frequent (ties: smallest ids) becomes a new [`Def::Pair`]
 /// that replaces it in every list holding it.
 fn extract(lists: &mut [Vec<u32>], defs: &mut Vec<Def>, n: u32) {
-    let mut count: FxHashMap<(u32, u32), u32> = FxHashMap::default();
-    let mut occ: FxHashMap<(u32, u32), Vec<u32>> = FxHashMap::default();
+    // Per pair: the number of lists holding it, and its holders as a linked list in `links`
+    // (`(list, next)`, newest first; a holder can be stale, so each is re-checked on use). One
+    // table and one flat arena instead of a `Vec` per pair: the pairs number in the thousands.
+    let mut pairs: FxHashMap<(u32, u32), PairInfo> = FxHashMap::default();
+    let mut links: Vec<(u32, u32)> = Vec::new();
     let mut scratch: Vec<(u32, u32)> = Vec::new();
     for (p, l) in lists.iter().enumerate() {
         if l.len() < 2 {
@@ -231,18 +234,21 @@ fn extract(lists: &mut [Vec<u32>], defs: &mut Vec<Def>, n: u32) {
         scratch.sort_unstable();
         scratch.dedup();
         for &pair in &scratch {
-            *count.entry(pair).or_insert(0) += 1;
-            occ.entry(pair).or_default().push(p as u32);
+            add_holder(&mut pairs, &mut links, pair, p as u32);
         }
     }
-    let mut heap: BinaryHeap<(u32, Reverse<(u32, u32)>)> = count
+    let mut heap: BinaryHeap<(u32, Reverse<(u32, u32)>)> = pairs
         .iter()
-        .filter(|&(_, &c)| c >= 2)
-        .map(|(&pair, &c)| (c, Reverse(pair)))
+        .filter(|&(_, info)| info.count >= 2)
+        .map(|(&pair, info)| (info.count, Reverse(pair)))
         .collect();
     let mut before: Vec<(u32, u32)> = Vec::new();
+    let mut holders: Vec<u32> = Vec::new();
     while let Some((c, Reverse(pair))) = heap.pop() {
-        let cur = count.get(&pair).copied().unwrap_or(0);
+        let Some(info) = pairs.get_mut(&pair) else {
+            continue;
+        };
+        let cur = info.count;
         if cur != c {
             if (2..c).contains(&cur) {
                 heap.push((cur, Reverse(pair)));
@@ -252,8 +258,16 @@ fn extract(lists: &mut [Vec<u32>], defs: &mut Vec<Def>, n: u32) {
         let (a, b) = pair;
         let t = n + defs.len() as u32;
         defs.push(Def::Pair(a, b));
-        let holders = occ.remove(&pair).unwrap_or_default();
-        for p in holders {
+        // The holders, oldest first; the pair's holder list is emptied (it is extracted).
+        holders.clear();
+        let mut k = std::mem::replace(&mut info.head, NONE);
+        while k != NONE {
+            let (p, next) = links[k as usize];
+            holders.push(p);
+            k = next;
+        }
+        holders.reverse();
+        for &p in &holders {
             let l = &mut lists[p as usize];
             let Some(ia) = l.iter().position(|&x| x == a) else {
                 continue;
@@ -276,21 +290,45 @@ fn extract(lists: &mut [Vec<u32>], defs: &mut Vec<Def>, n: u32) {
             scratch.dedup();
             for q in &before {
                 if scratch.binary_search(q).is_err() {
-                    *count.get_mut(q).expect("counted") -= 1;
+                    pairs.get_mut(q).expect("counted").count -= 1;
                 }
             }
             for &q in &scratch {
                 if before.binary_search(&q).is_err() {
-                    let c = count.entry(q).or_insert(0);
-                    *c += 1;
-                    occ.entry(q).or_default().push(p);
-                    if *c >= 2 {
-                        heap.push((*c, Reverse(q)));
+                    let c = add_holder(&mut pairs, &mut links, q, p);
+                    if c >= 2 {
+                        heap.push((c, Reverse(q)));
                     }
                 }
             }
         }
     }
+}
+
+/// Counts list `p` as a holder of `pair`; returns the new count.
+fn add_holder(
+    pairs: &mut FxHashMap<(u32, u32), PairInfo>,
+    links: &mut Vec<(u32, u32)>,
+    pair: (u32, u32),
+    p: u32,
+) -> u32 {
+    let info = pairs.entry(pair).or_insert(PairInfo {
+        count: 0,
+        head: NONE,
+    });
+    info.count += 1;
+    links.push((p, info.head));
+    info.head = links.len() as u32 - 1;
+    info.count
+}
+
+/// No link (the end of a holder list).
+const NONE: u32 = u32::MAX;
+
+/// A pair's entry in [`extract`]: how many lists hold it and the newest link of its holders.
+struct PairInfo {
+    count: u32,
+    head: u32,
 }
 
 /// Emits extracted values and products into a builder.

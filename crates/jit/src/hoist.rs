@@ -70,7 +70,7 @@ pub(crate) fn hoist(f: &Function, enabled: bool) -> Ir {
     for (k, v) in slots.iter().enumerate() {
         slot_of[v.index()] = Some(k as u32);
     }
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(n);
     let mut map: Vec<Option<Value>> = vec![None; n];
     for (i, inst) in f.insts.iter().enumerate() {
         map[i] = if let Some(k) = slot_of[i] {

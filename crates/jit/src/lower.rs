@@ -94,9 +94,9 @@ pub fn lower(arena: &Arena, spec: &KernelSpec, options: &LowerOptions) -> Result
         .iter()
         .flat_map(|o| o.exprs.iter().copied())
         .collect();
-    let mut b = Builder::new();
-    let mut val: FxHashMap<Expr, Value> = FxHashMap::default();
     let order = arena.reachable(&roots);
+    let mut b = Builder::with_capacity(order.len());
+    let mut val: FxHashMap<Expr, Value> = FxHashMap::default();
     val.reserve(order.len());
     for &e in &order {
         let v = lower_node(arena, &mut b, &val, &atoms, e)?;

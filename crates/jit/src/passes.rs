@@ -28,7 +28,7 @@ pub(crate) fn dce(f: &Function) -> Function {
             inst => inst.for_each_arg(|a| live[a.index()] = true),
         }
     }
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(f.insts.len());
     let mut map: Vec<Option<Value>> = vec![None; n];
     let m = |map: &[Option<Value>], v: Value| map[v.index()].expect("argument is live");
     let mut i = 0;
@@ -50,9 +50,11 @@ pub(crate) fn dce(f: &Function) -> Function {
                 i += 2;
                 continue;
             }
+            // Renumbering is injective on live values, so distinct instructions stay distinct:
+            // no value numbering needed.
             inst if live[i] => {
                 let inst = inst.map_args(|a| m(&map, a));
-                map[i] = Some(b.push(inst));
+                map[i] = Some(b.push_unique(inst));
             }
             _ => {}
         }
@@ -91,7 +93,7 @@ fn use_counts(f: &Function) -> Vec<u32> {
 /// Leaves the replaced product dead (run [`dce`] after).
 pub(crate) fn fold_negations(f: &Function) -> Function {
     let uses = use_counts(f);
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(f.insts.len());
     let mut map: Vec<Value> = Vec::with_capacity(f.insts.len());
     let konst = |v: Value| match f.insts[v.index()] {
         Inst::Const(F64(c)) => Some(c),
@@ -129,7 +131,7 @@ pub(crate) fn fold_negations(f: &Function) -> Function {
 /// [`dce`] after).
 pub(crate) fn fold_reciprocals(f: &Function) -> Function {
     let uses = use_counts(f);
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(f.insts.len());
     let mut map: Vec<Value> = Vec::with_capacity(f.insts.len());
     // `Some(x)` when value `v` is `1/x` used once.
     let reciprocal = |v: Value| match f.insts[v.index()] {
@@ -177,7 +179,7 @@ pub(crate) fn merge_sincos(f: &Function) -> Function {
     if !sin_of.keys().any(|x| cos_of.contains_key(x)) {
         return f.clone();
     }
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(f.insts.len());
     let mut map: Vec<Option<Value>> = vec![None; f.insts.len()];
     for (i, inst) in f.insts.iter().enumerate() {
         if map[i].is_some() {
@@ -305,7 +307,7 @@ pub(crate) fn schedule(f: &Function) -> Function {
 /// `f` with its instructions in `order` (a topological permutation of all of them; `cos.of` right
 /// after its `sincos`), renumbered.
 fn reordered(f: &Function, order: &[usize]) -> Function {
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(f.insts.len());
     let mut map: Vec<Option<Value>> = vec![None; f.insts.len()];
     for &i in order {
         let new = f.insts[i].map_args(|a| map[a.index()].expect("scheduled before use"));
@@ -425,7 +427,7 @@ pub(crate) fn pair_calls(f: &Function) -> Function {
 /// products dead (run [`dce`] after).
 pub(crate) fn contract(f: &Function) -> Function {
     let uses = use_counts(f);
-    let mut b = Builder::new();
+    let mut b = Builder::with_capacity(f.insts.len());
     let mut map: Vec<Value> = Vec::with_capacity(f.insts.len());
     let product = |v: Value| match f.insts[v.index()] {
         Inst::Binary(BinaryOp::Mul, a, c) if uses[v.index()] == 1 => Some((a, c)),

@@ -11,6 +11,8 @@
 //! - integer powers as square-and-multiply chains in exactly the order `powi` (compiler-rt's
 //!   `__powidf2`) multiplies, negative powers as `1/chain`.
 
+use std::collections::hash_map::Entry;
+
 use sinew_sym::{Cmp, FxHashMap};
 
 use crate::ir::{F64, Inst, Value};
@@ -24,8 +26,13 @@ pub(crate) struct Builder {
 }
 
 impl Builder {
-    pub(crate) fn new() -> Builder {
-        Builder::default()
+    /// A builder with room for `n` instructions (and their value-numbering entries), so that a
+    /// pass rebuilding an `n`-instruction function never regrows its tables.
+    pub(crate) fn with_capacity(n: usize) -> Builder {
+        Builder {
+            insts: Vec::with_capacity(n),
+            memo: FxHashMap::with_capacity_and_hasher(n, Default::default()),
+        }
     }
 
     /// The instructions appended so far.
@@ -39,16 +46,19 @@ impl Builder {
 
     /// Appends `inst` unless an identical instruction exists (no rewriting).
     pub(crate) fn push(&mut self, inst: Inst) -> Value {
-        if let Some(&v) = self.memo.get(&inst) {
-            return v;
+        // A `sincos` projection is tied to its position; never share or move it.
+        if matches!(inst, Inst::CosOf(_)) {
+            return self.push_unique(inst);
         }
         let v = Value::from_index(self.insts.len());
-        self.insts.push(inst);
-        // A `sincos` projection is tied to its position; never share or move it.
-        if !matches!(inst, Inst::CosOf(_)) {
-            self.memo.insert(inst, v);
+        match self.memo.entry(inst) {
+            Entry::Occupied(e) => *e.get(),
+            Entry::Vacant(e) => {
+                e.insert(v);
+                self.insts.push(inst);
+                v
+            }
         }
-        v
     }
 
     /// Appends an instruction without looking it up (the caller guarantees uniqueness).
