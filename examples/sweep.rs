@@ -49,7 +49,8 @@
 //!
 //! `"lanes": 2` integrates consecutive runs of the run list in pairs on the two-lane (`f64x2`) rhs
 //! kernel (`sinew::PairSimulator`, explicit methods only): the two runs share one step sequence,
-//! with the tolerances divided by √2 so that each run meets its own; the last run of an odd list
+//! and a step is accepted only when each run's own error norm passes at its own tolerance
+//! (`sinew::ode::Options::norm_groups`); the last run of an odd list
 //! goes alone, and a pair whose integration fails is redone run by run. Rows still do not depend
 //! on the thread count, but a run's step sequence (not its accuracy) depends on its partner, so a
 //! sharded two-lane sweep pairs differently from an unsharded one.

@@ -3,11 +3,11 @@
 //!
 //! The pair is one system of dimension `2n` with the two states interleaved, `[a_1, b_1, a_2, b_2,
 //! …]`: the kernel's two-lane layout, so the integrator's state is the kernel's input and its
-//! derivative the kernel's output, with no copies. The explicit integrators run it unchanged:
-//! both runs take the same steps. The step-size control uses the RMS norm over all `2n`
-//! components; with the tolerances divided by `√2` a step accepted for the pair satisfies each run's
-//! own tolerance (`‖e‖²_pair = (‖e_a‖² + ‖e_b‖²)` in the scaled norm), so each run is at least as
-//! accurate as it would be alone, at the price of the smaller of the two step sequences. The two
+//! derivative the kernel's output, with no copies. The explicit integrators run it with
+//! [`Options::norm_groups`] = 2: both runs take the same steps, and a step is accepted when each
+//! run's own error norm (over its `n` components, at its own tolerance) passes, so each run is at
+//! least as accurate as it would be alone, at the price of the smaller of the two step sequences
+//! (a pair of identical runs takes exactly the steps of one). The two
 //! runs' input schedules switch at their own breaks (the union of the breaks is the pair's stop
 //! times). If the paired integration fails, both runs are redone alone, so a failing run never
 //! takes its partner down and the failure report is the single run's.
@@ -193,10 +193,10 @@ impl<'a> PairSimulator<'a> {
             .zip(&rs[1].x0)
             .flat_map(|(&a, &b)| [a, b])
             .collect();
-        let shrink = std::f64::consts::FRAC_1_SQRT_2;
         let mut options = Options::new(opts.method)
-            .rtol(opts.rtol * shrink)
-            .atol(opts.atol * shrink)
+            .rtol(opts.rtol)
+            .atol(opts.atol)
+            .norm_groups(2)
             .max_steps(opts.max_steps)
             .tstops(stops);
         options = match &rs[0].t_eval {

@@ -53,21 +53,36 @@ fn paired_runs_match_the_reference() {
     }
 }
 
-/// The same run in both lanes: both lanes agree exactly (the two-lane kernel computes each lane
-/// independently) and match a single run within the tolerance (the pair's step sequence is
-/// tightened by √2, so the two differ by the integration error, ~1e-6 at the defaults).
+/// The same run in both lanes: both lanes agree exactly and equal a single run bit for bit. With
+/// `norm_groups = 2` each lane's error norm is its own, summed in the single run's order, so
+/// identical lanes take exactly the single run's steps; and the tutorial's transcendental calls
+/// all pair up (`passes::pair_calls`: 4 `sincos`, 8 `exp`, 2 `log`, 2 `tanh` in `(M, F)`), so the
+/// scalar kernel evaluates every one with the same two-lane code as the `f64x2` kernel.
 #[test]
-fn identical_lanes_agree_and_match_a_single_run() {
+fn identical_lanes_equal_a_single_run() {
     let (checks, compiled) = setup();
     let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
     let pulse = &checks.scenarios[1];
-    let opts = SimOptions::default();
-    let [a, b] = pair.simulate([pulse, pulse], &opts);
-    let (a, b) = (a.unwrap(), b.unwrap());
-    assert_eq!(a.x, b.x);
-    let single = simulate(&compiled, pulse, &opts).unwrap();
-    let d = max_err(&a.x, &single.x);
-    assert!(d <= 1e-5, "pair vs single {d:e}");
+    for opts in [
+        SimOptions::default(),
+        SimOptions {
+            method: Method::Tsit5,
+            rtol: 1e-8,
+            atol: 1e-10,
+            ..SimOptions::default()
+        },
+    ] {
+        let [a, b] = pair.simulate([pulse, pulse], &opts);
+        let (a, b) = (a.unwrap(), b.unwrap());
+        assert_eq!(a.x, b.x);
+        let single = simulate(&compiled, pulse, &opts).unwrap();
+        assert_eq!(a.t, single.t, "{:?}", opts.method);
+        assert_eq!(a.x, single.x, "{:?}", opts.method);
+        assert_eq!(
+            (a.stats.naccept, a.stats.nreject),
+            (single.stats.naccept, single.stats.nreject)
+        );
+    }
 }
 
 /// Implicit methods are not paired: each run goes alone, bit-identical to `simulate`.

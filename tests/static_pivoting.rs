@@ -83,7 +83,8 @@ fn the_trajectory_is_exact_through_the_fallback() {
 /// Two runs paired on the two-lane kernel (`PairSimulator`), from `s(0) = 0` and `s(0) = 8`: each
 /// lane leaves the kernel's solve for the numeric one at its own time (`t > 10` and `t > 2`), and
 /// both stay within 1e-8 of their exact solutions `y1 = y2 = ln((1 + s(0) + t) / (1 + s(0)))`, the
-/// bound of the single run above (the pair runs at tolerances tightened by √2).
+/// bound of the single run above (each lane is held to its own error norm at the same tolerance,
+/// on the finer of the two step sequences).
 #[test]
 fn paired_runs_fall_back_lane_by_lane() {
     let c = model();

@@ -7,7 +7,7 @@
 use crate::control::PiController;
 use crate::erk::{Erk, ErkMethod};
 use crate::error::Error;
-use crate::stepper::{Ctx, hinit};
+use crate::stepper::{Ctx, hinit, nan_max};
 use crate::system::System;
 
 const NS: usize = 12;
@@ -289,32 +289,41 @@ impl Dop853Stages {
                 }
             }
         }
-        // Error estimate (Hairer): 5th-order and 3rd-order embedded errors.
-        let (mut e5, mut e3) = (0.0, 0.0);
-        for i in 0..n {
-            let sk = ctx.atol[i] + ctx.rtol[i] * self.x[i].abs().max(self.x_new[i].abs());
-            let (mut s5, mut s3) = (0.0, 0.0);
-            for j in 0..NS {
-                let kj = self.k[j][i];
-                s5 += E5[j] * kj;
-                let mut b3 = A[NS][j];
-                if j == 0 {
-                    b3 -= BHH1;
-                } else if j == 8 {
-                    b3 -= BHH2;
-                } else if j == 11 {
-                    b3 -= BHH3;
+        // Error estimate (Hairer): 5th-order and 3rd-order embedded errors; with interleaved
+        // systems (`ctx.norm_groups`) the largest of the systems' own estimates.
+        let g = ctx.norm_groups.max(1);
+        let m = (n / g).max(1) as f64;
+        let mut err = 0.0;
+        for grp in 0..g {
+            let (mut e5, mut e3) = (0.0, 0.0);
+            let mut i = grp;
+            while i < n {
+                let sk = ctx.atol[i] + ctx.rtol[i] * self.x[i].abs().max(self.x_new[i].abs());
+                let (mut s5, mut s3) = (0.0, 0.0);
+                for j in 0..NS {
+                    let kj = self.k[j][i];
+                    s5 += E5[j] * kj;
+                    let mut b3 = A[NS][j];
+                    if j == 0 {
+                        b3 -= BHH1;
+                    } else if j == 8 {
+                        b3 -= BHH2;
+                    } else if j == 11 {
+                        b3 -= BHH3;
+                    }
+                    s3 += b3 * kj;
                 }
-                s3 += b3 * kj;
+                e5 += (s5 / sk).powi(2);
+                e3 += (s3 / sk).powi(2);
+                i += g;
             }
-            e5 += (s5 / sk).powi(2);
-            e3 += (s3 / sk).powi(2);
+            let mut deno = e5 + 0.01 * e3;
+            if deno <= 0.0 {
+                deno = 1.0;
+            }
+            err = nan_max(err, h.abs() * e5 / (deno * m).sqrt());
         }
-        let mut deno = e5 + 0.01 * e3;
-        if deno <= 0.0 {
-            deno = 1.0;
-        }
-        Ok(h.abs() * e5 / (deno * n as f64).sqrt())
+        Ok(err)
     }
 }
 

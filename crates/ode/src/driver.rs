@@ -239,6 +239,19 @@ impl Solver {
         if o.tstops.iter().any(|t| t.is_nan()) {
             return Err("tstops contains NaN".into());
         }
+        let g = o.norm_groups;
+        if g == 0 || !n.is_multiple_of(g) {
+            return Err(format!(
+                "norm_groups = {g} must be at least 1 and divide the dimension {n}"
+            ));
+        }
+        if g > 1 && o.method.is_implicit() {
+            return Err(format!(
+                "norm_groups = {g}: only the explicit methods treat interleaved systems \
+                 separately, not {:?}",
+                o.method
+            ));
+        }
         if !o.method.is_implicit() && sys.mass_kind() != MassKind::Identity {
             return Err(format!(
                 "{:?} is explicit and needs an identity mass matrix",
@@ -281,6 +294,7 @@ fn run<S: System + ?Sized, M: Stepper>(
         nsteps: 0,
         stats: Default::default(),
         need_dense: o.t_eval.is_some() || !o.events.is_empty(),
+        norm_groups: o.norm_groups,
     };
     let mut sol = Solution::new(n);
     let record_steps = o.t_eval.is_none() || o.every_step;

@@ -298,6 +298,14 @@ pub struct Options {
     pub tstops: Vec<f64>,
     /// Event (root) functions; reported with their index in this vector.
     pub events: Vec<Event>,
+    /// The state is this many independent systems of equal size, interleaved: component `i`
+    /// belongs to system `i mod norm_groups` (default 1). The error norm of a step is then the
+    /// largest of the systems' own RMS norms (and the initial step the smallest of their own
+    /// choices), so every system meets its tolerance exactly as it would integrated alone while
+    /// all take one step sequence — what a two-lane SIMD right-hand side needs. Two identical
+    /// systems take exactly the steps of one. Explicit methods only (RADAU5, Rodas5P and BDF
+    /// reject a value above 1); must divide the dimension.
+    pub norm_groups: usize,
 }
 
 impl Default for Options {
@@ -321,6 +329,7 @@ impl Options {
             every_step: false,
             tstops: Vec::new(),
             events: Vec::new(),
+            norm_groups: 1,
         }
     }
 
@@ -381,6 +390,13 @@ impl Options {
     /// Add an event.
     pub fn event(mut self, event: Event) -> Self {
         self.events.push(event);
+        self
+    }
+
+    /// Set the number of interleaved independent systems the error norm treats separately
+    /// (see [`Options::norm_groups`]).
+    pub fn norm_groups(mut self, groups: usize) -> Self {
+        self.norm_groups = groups;
         self
     }
 }

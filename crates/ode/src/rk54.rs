@@ -172,6 +172,7 @@ impl<T: Pair54> ErkMethod for Rk54<T> {
             &self.x_new,
             ctx.rtol,
             ctx.atol,
+            ctx.norm_groups,
         ))
     }
 

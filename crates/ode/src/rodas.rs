@@ -554,7 +554,7 @@ impl Stepper for Rodas5P {
                 }
                 Err(e) => return Err(e),
             }
-            let err = error_norm(&self.k[7], &self.x, &self.x_new, ctx.rtol, ctx.atol);
+            let err = error_norm(&self.k[7], &self.x, &self.x_new, ctx.rtol, ctx.atol, 1);
             let mut fac = (err.powf(0.2) / SAFE).clamp(1.0 / FAC_MAX_INC, FAC_MAX_DEC);
             if err <= 1.0 {
                 // Derivative at the new point (first stage of the next step).

@@ -26,6 +26,8 @@ pub(crate) struct Ctx<'a> {
     /// Whether dense output is needed (t_eval or events); DOP853 then
     /// evaluates its three extra stages.
     pub(crate) need_dense: bool,
+    /// Interleaved independent systems in the state ([`crate::Options::norm_groups`]).
+    pub(crate) norm_groups: usize,
 }
 
 impl Ctx<'_> {
@@ -81,17 +83,51 @@ pub(crate) fn clamp_step(t: f64, h: f64, h_max: f64, t_end: f64) -> (f64, bool) 
 }
 
 /// Hairer's RMS error norm `sqrt(1/n sum (e_i / sk_i)^2)` with
-/// `sk_i = atol_i + rtol_i max(|x0_i|, |x1_i|)`.
-pub(crate) fn error_norm(e: &[f64], x0: &[f64], x1: &[f64], rtol: &[f64], atol: &[f64]) -> f64 {
+/// `sk_i = atol_i + rtol_i max(|x0_i|, |x1_i|)`; with `groups = g > 1` the largest of the `g`
+/// interleaved systems' own norms (system `j` holds the components `j, j + g, …`, summed in that
+/// order, so each is bit-identical to the norm of that system alone). NaN propagates.
+pub(crate) fn error_norm(
+    e: &[f64],
+    x0: &[f64],
+    x1: &[f64],
+    rtol: &[f64],
+    atol: &[f64],
+    groups: usize,
+) -> f64 {
     let n = e.len();
     let (x0, x1, rtol, atol) = (&x0[..n], &x1[..n], &rtol[..n], &atol[..n]);
-    let mut s = 0.0;
-    for i in 0..n {
-        let sk = atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs());
-        let r = e[i] / sk;
-        s += r * r;
+    if groups <= 1 {
+        let mut s = 0.0;
+        for i in 0..n {
+            let sk = atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs());
+            let r = e[i] / sk;
+            s += r * r;
+        }
+        return (s / n.max(1) as f64).sqrt();
     }
-    (s / n.max(1) as f64).sqrt()
+    let m = (n / groups).max(1) as f64;
+    let mut worst = 0.0;
+    for j in 0..groups {
+        let mut s = 0.0;
+        let mut i = j;
+        while i < n {
+            let sk = atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs());
+            let r = e[i] / sk;
+            s += r * r;
+            i += groups;
+        }
+        worst = nan_max(worst, (s / m).sqrt());
+    }
+    worst
+}
+
+/// The larger of `a` and `b`, NaN if either is (unlike `f64::max`, which drops a NaN).
+pub(crate) fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b > a || b.is_nan() {
+        b
+    } else {
+        a
+    }
 }
 
 /// Hairer's initial step selection (`HINIT` of DOPRI5/DOP853) for a method
@@ -108,37 +144,51 @@ pub(crate) fn hinit<S: System + ?Sized>(
     x1: &mut [f64],
     f1: &mut [f64],
 ) -> Result<f64, Error> {
+    // With interleaved systems (`ctx.norm_groups`), every quantity is per system, each summed
+    // in its own component order, and the smallest step wins: one system's choice is
+    // bit-identical to its choice alone.
     let n = x.len();
+    let g = ctx.norm_groups.max(1);
     let hmax = ctx.h_max.min(span);
-    let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..n {
-        let sk = ctx.atol[i] + ctx.rtol[i] * x[i].abs();
-        dnf += (f0[i] / sk).powi(2);
-        dny += (x[i] / sk).powi(2);
-    }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
+    let (rtol, atol) = (ctx.rtol, ctx.atol);
+    let sums = |j: usize, term: &dyn Fn(usize, f64) -> f64| {
+        let mut s = 0.0;
+        let mut i = j;
+        while i < n {
+            let sk = atol[i] + rtol[i] * x[i].abs();
+            s += term(i, sk);
+            i += g;
+        }
+        s
     };
+    let dnf = |j: usize| sums(j, &|i, sk| (f0[i] / sk).powi(2));
+    let mut h = f64::INFINITY;
+    for j in 0..g {
+        let (dnf, dny) = (dnf(j), sums(j, &|i, sk| (x[i] / sk).powi(2)));
+        let h_j = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(h_j);
+    }
     h = h.min(hmax);
     for i in 0..n {
         x1[i] = x[i] + h * f0[i];
     }
     ctx.rhs(sys, t + h, x1, f1)?;
-    let mut der2 = 0.0;
-    for i in 0..n {
-        let sk = ctx.atol[i] + ctx.rtol[i] * x[i].abs();
-        der2 += ((f1[i] - f0[i]) / sk).powi(2);
+    let mut result = f64::INFINITY;
+    for j in 0..g {
+        let der2 = sums(j, &|i, sk| ((f1[i] - f0[i]) / sk).powi(2)).sqrt() / h;
+        let der12 = der2.abs().max(dnf(j).sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h.abs() * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / f64::from(order))
+        };
+        result = result.min((100.0 * h.abs()).min(h1).min(hmax));
     }
-    der2 = der2.sqrt() / h;
-    let der12 = der2.abs().max(dnf.sqrt());
-    let h1 = if der12 <= 1e-15 {
-        (h.abs() * 1e-3).max(1e-6)
-    } else {
-        (0.01 / der12).powf(1.0 / f64::from(order))
-    };
-    Ok((100.0 * h.abs()).min(h1).min(hmax))
+    Ok(result)
 }
 
 /// An integration method driven step by step.
