@@ -212,7 +212,7 @@ impl<'a> PairSimulator<'a> {
             t: solution.t.clone(),
             x: solution
                 .states()
-                .map(|s| s.iter().skip(lane).step_by(2).copied().collect())
+                .map(|s| s.as_chunks::<2>().0.iter().map(|v| v[lane]).collect())
                 .collect(),
             outputs: Vec::new(),
             stats: solution.stats,

@@ -367,9 +367,9 @@ fn selected_runs_keep_their_trajectories() {
     );
 }
 
-/// `lanes: 2` integrates consecutive runs in pairs on the two-lane kernel: every run still matches
-/// the analytic solution (rtol 1e-10: the single-lane bound of 1e-7 above), an odd run count leaves
-/// the last run alone, the rows do not depend on the thread count, and an implicit method is
+/// `lanes: 2` integrates runs in pairs on the two-lane kernel: every run still matches the analytic
+/// solution (rtol 1e-10: the single-lane bound of 1e-7 above), an odd run count leaves one run
+/// alone, the rows do not depend on the thread count, and an implicit method is
 /// refused with a named field.
 #[test]
 fn two_lane_sweeps_match_the_analytic_solution() {
@@ -402,13 +402,45 @@ fn two_lane_sweeps_match_the_analytic_solution() {
             r.metrics[1]
         );
     }
-    // Paired runs share one step sequence.
-    assert_eq!(rows[0].stats[1], rows[1].stats[1]);
+    // Partners (consecutive in the pairing order) share one step sequence; the odd run is last.
+    let order = core::pairing_order(&plan.points, &all);
+    let mut sorted = order.clone();
+    sorted.sort_unstable();
+    assert_eq!(sorted, all, "a permutation");
+    for p in order.chunks_exact(2) {
+        assert_eq!(rows[p[0]].stats[1], rows[p[1]].stats[1]);
+    }
     let one = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 1));
     assert_eq!(one, core::to_csv(&plan, &rows));
     v["method"] = json!("radau5");
     let err = Plan::new(&spec(v), &compiled).unwrap_err().to_string();
     assert!(err.contains("lanes"), "{err}");
+}
+
+/// The pairing order puts neighbours in parameter space next to each other: on a line it is the
+/// sorted order; on a 4 × 4 grid (any run order) it is the Z-order, so each consecutive pair
+/// differs in one coordinate by one grid step and in the other not at all.
+#[test]
+fn pairing_order_pairs_neighbours() {
+    let line: Vec<Vec<f64>> = [0.7, 0.1, 0.9, 0.3, 0.5].iter().map(|&x| vec![x]).collect();
+    let order = core::pairing_order(&line, &[0, 1, 2, 3, 4]);
+    assert_eq!(order, [1, 3, 4, 0, 2]);
+    // a sub-list (a shard) is ordered within itself, positions refer to it
+    assert_eq!(core::pairing_order(&line, &[2, 4, 0]), [1, 2, 0]);
+    let mut grid: Vec<Vec<f64>> = Vec::new();
+    for i in 0..4 {
+        for j in 0..4 {
+            grid.push(vec![f64::from(j) * 2.5, 10.0 + f64::from(i)]);
+        }
+    }
+    grid.reverse();
+    let all: Vec<usize> = (0..16).collect();
+    let order = core::pairing_order(&grid, &all);
+    for p in order.chunks_exact(2) {
+        let (a, b) = (&grid[p[0]], &grid[p[1]]);
+        let steps = ((a[0] - b[0]) / 2.5).abs() + (a[1] - b[1]).abs();
+        assert_eq!(steps, 1.0, "{a:?} and {b:?} are not grid neighbours");
+    }
 }
 
 /// A design too large to hold in memory is refused before anything is allocated, naming the field.

@@ -160,8 +160,9 @@ pub struct Spec {
     /// Which runs also keep their full trajectory (written as CSV by `--trajectories DIR`).
     #[serde(default)]
     pub trajectories: Option<TrajectorySubset>,
-    /// `1` (default): one run per integration; `2`: consecutive runs integrated in pairs on the
-    /// two-lane (`f64x2`) kernel (explicit methods only; see `sinew::PairSimulator`).
+    /// `1` (default): one run per integration; `2`: runs integrated in pairs on the two-lane
+    /// (`f64x2`) kernel, partners neighbours in parameter space ([`pairing_order`]; explicit
+    /// methods only; see `sinew::PairSimulator`).
     #[serde(default)]
     pub lanes: Option<usize>,
 }
@@ -766,7 +767,12 @@ pub fn run_sweep_until(
         compiled
             .rhs_x2()
             .map_err(|e| invalid("lanes", e.to_string()))?;
-        pool.install(|| {
+        // Partners are neighbours in parameter space (Z-order of the points), not in the run
+        // list: similar runs take similar steps, so the shared step sequence wastes less.
+        let order = pairing_order(&plan.points, runs);
+        let runs: Vec<usize> = order.iter().map(|&k| runs[k]).collect();
+        let scenarios: Vec<Scenario> = order.iter().map(|&k| scenarios[k].clone()).collect();
+        let paired: Vec<Option<Row>> = pool.install(|| {
             runs.par_chunks(2)
                 .zip(scenarios.par_chunks(2))
                 .map_init(
@@ -801,7 +807,13 @@ pub fn run_sweep_until(
                 )
                 .flatten()
                 .collect()
-        })
+        });
+        // back to run order
+        let mut rows = vec![None; paired.len()];
+        for (&k, row) in order.iter().zip(paired) {
+            rows[k] = row;
+        }
+        rows
     } else {
         pool.install(|| {
             runs.par_iter()
@@ -821,6 +833,48 @@ pub fn run_sweep_until(
         })
     };
     Ok(rows.into_iter().flatten().collect())
+}
+
+/// The positions of `runs` in pairing order: sorted by the Z-order (Morton) key of their design
+/// points, each coordinate scaled to the range it spans over these runs, so that consecutive
+/// positions are close in parameter space. Ties keep run order; deterministic for a run list.
+pub fn pairing_order(points: &[Vec<f64>], runs: &[usize]) -> Vec<usize> {
+    let d = points.first().map_or(0, Vec::len);
+    let bits = (63 / d.max(1)).clamp(1, 16) as u32;
+    let dims = d.min(63);
+    let span: Vec<(f64, f64)> = (0..dims)
+        .map(|j| {
+            runs.iter()
+                .map(|&i| points[i][j])
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                })
+        })
+        .collect();
+    let key = |i: usize| -> u64 {
+        let q: Vec<u64> = span
+            .iter()
+            .enumerate()
+            .map(|(j, &(lo, hi))| {
+                let u = if hi > lo {
+                    (points[i][j] - lo) / (hi - lo)
+                } else {
+                    0.0
+                };
+                (u * f64::from((1u32 << bits) - 1)).round() as u64
+            })
+            .collect();
+        let mut k = 0u64;
+        for b in (0..bits).rev() {
+            for qj in &q {
+                k = (k << 1) | ((qj >> b) & 1);
+            }
+        }
+        k
+    };
+    let mut order: Vec<(u64, usize)> = runs.iter().enumerate().map(|(k, &i)| (key(i), k)).collect();
+    order.sort_unstable();
+    order.into_iter().map(|(_, k)| k).collect()
 }
 
 /// A run made ready: its scenario with a consistent initial state (constrained models) and a
