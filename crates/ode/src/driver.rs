@@ -297,6 +297,14 @@ fn run<S: System + ?Sized, M: Stepper>(
         norm_groups: o.norm_groups,
     };
     let mut sol = Solution::new(n);
+    // With output times the output's size is known (plus the steps if also requested): one
+    // allocation each instead of regrowing while integrating.
+    if let Some(te) = &o.t_eval
+        && !o.every_step
+    {
+        sol.t.reserve_exact(te.len());
+        sol.x.reserve_exact(te.len() * n);
+    }
     let record_steps = o.t_eval.is_none() || o.every_step;
     let t_eval = o.t_eval.as_deref().unwrap_or(&[]);
     let mut ie = 0;
