@@ -6,7 +6,7 @@ trajectory (``tests/data/arm_lever_checks.json``) and Sinew's speed-up ratios::
 
     cargo build --release -j2 -p sinew-cli
     pip install sympy scipy numpy casadi pydiffsol
-    python3 benches/compare/run_all.py [--repeat N] [--skip-scipy]
+    python3 benches/compare/run_all.py [--repeat N] [--rounds R] [--skip-scipy]
 
 Every tool runs at each tolerance of one 1-2-5 grid, ``rtol`` 1e-3 … 1e-8 with ``atol = rtol / 100``
 (``arm_lever_model.RTOLS``). Sinew: DOPRI5, Tsit5 and DOP853 on SymPy's export and on the natively
@@ -105,23 +105,31 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--repeat', type=int, default=21, help='timed runs per configuration')
     ap.add_argument('--skip-scipy', action='store_true', help='skip the (slow) SciPy pipeline')
+    ap.add_argument('--rounds', type=int, default=1,
+                    help='measure Sinew, CasADi and diffsol this many times in turn and keep each '
+                         "configuration's fastest round (on a shared machine the load changes "
+                         'between one tool and the next, which skews a single round\'s ratios)')
     args = ap.parse_args()
     if not SINEW.exists():
         sys.exit(f'{SINEW} not found: run `cargo build --release -j2 -p sinew-cli` first')
     sc = alm.scenario('biceps_pulse')
     ref = np.array(sc['x'])
-    rows = sinew_runs(sc)
+    rounds = []
+    for _ in range(max(1, args.rounds)):
+        rows = sinew_runs(sc)
+        rows += json.loads(python('casadi_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
+        rows += json.loads(python('diffsol_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
+        rounds.append(rows)
+    rows = fastest(rounds)
     bench = next(r for r in rows if r['tool'] == 'sinew dopri5' and r['rtol'] == 1e-6)['bench']
-    rows += json.loads(python('casadi_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
-    rows += json.loads(python('diffsol_tutorial.py', '--json', '--repeat', str(args.repeat)))['runs']
     scipy = []
     if not args.skip_scipy:
         scipy, _ = scipy_runs(max(3, args.repeat // 7))
         for r in scipy:
             r['q1_error'] = abs(r['q1_end'] - ref[-1][0])
 
-    print(f'biceps_pulse 3 s; time = median of {args.repeat} runs; error = max abs over 301 '
-          'samples x 10 states vs the DOP853 1e-12 reference')
+    print(f'biceps_pulse 3 s; time = median of {args.repeat} runs (the fastest of {len(rounds)} '
+          'rounds); error = max abs over 301 samples x 10 states vs the DOP853 1e-12 reference')
     print(f"{'tool':16} {'rtol':>7} {'atol':>7} {'time [ms]':>10} {'error':>9}")
     for r in rows:
         print(f"{r['tool']:16} {r['rtol']:7.0e} {r['atol']:7.0e} {r['time_s'] * 1e3:10.4f} "
@@ -142,6 +150,18 @@ def main():
     for model, tools in (('export', ('sinew dopri5', 'sinew tsit5', 'sinew dop853')),
                          ('native', ('sinew native', 'sinew native tsit5', 'sinew native dop853'))):
         equal_accuracy(rows, tools, model)
+
+
+def fastest(rounds):
+    """Per configuration (tool, rtol), the row of the round that timed it fastest; the first
+    round's order. Errors and step counts do not change between rounds."""
+    best = {}
+    for rows in rounds:
+        for r in rows:
+            key = (r['tool'], r['rtol'])
+            if key not in best or r['time_s'] < best[key]['time_s']:
+                best[key] = r
+    return [best[(r['tool'], r['rtol'])] for r in rounds[0]]
 
 
 def equal_accuracy(rows, sinew_tools, label):
