@@ -30,7 +30,8 @@
 //! * [`Options`] — [`Method`], `rtol`/`atol` ([`Tolerance`]: scalar or
 //!   per component), `h0`, `h_max`, `max_steps`, `t_eval` (by dense output,
 //!   never by shortening steps), `every_step`, `tstops`, `events`
-//!   ([`Event`]: [`EventFunction`] + [`Direction`] + terminal flag).
+//!   ([`Event`]: [`EventFunction`] + [`Direction`] + terminal flag), `norm_groups`
+//!   (interleaved independent systems, each held to its own error norm: explicit methods).
 //! * [`solve`]`(&mut sys, t0, t1, &x0, &options) -> Result<Solution, Failure>`,
 //!   or [`Solver::new`]`(n)` then [`Solver::solve`] with the same arguments
 //!   to reuse all buffers across a parameter sweep.
