@@ -51,10 +51,10 @@
 //! (`sinew::PairSimulator`, explicit methods only). Partners are neighbours in parameter space
 //! (the runs sorted by the Z-order key of their design points), because similar runs take similar
 //! steps: on the tutorial's 200-run `k` × biceps-level sweep the pairs need 1.7% more rhs calls
-//! than the runs alone, against 6.3% for partners taken in run order. The two runs share one step sequence,
-//! and a step is accepted only when each run's own error norm passes at its own tolerance
-//! (`sinew::ode::Options::norm_groups`); the last run of an odd list
-//! goes alone, and a pair whose integration fails is redone run by run. Rows still do not depend
+//! than the runs alone, against 6.4% for partners taken in run order. The two runs share one step
+//! sequence, and a step is accepted only when each run's own error norm passes at its own
+//! tolerance (`sinew::ode::Options::norm_groups`); the run left over from an odd list (the last in
+//! pairing order) goes alone, and a pair whose integration fails is redone run by run. Rows still do not depend
 //! on the thread count, but a run's step sequence (not its accuracy) depends on its partner, so a
 //! sharded two-lane sweep pairs differently from an unsharded one.
 //!
