@@ -301,6 +301,9 @@ pub(crate) struct Plan {
     slot: Vec<Option<u32>>,
     /// Number of scratch slots.
     pub(crate) scratch_len: usize,
+    /// Whether results that are constants are stored (false for a kernel's main function: its
+    /// evaluators write them once, see [`crate::Kernel::constant_outputs`]).
+    pub(crate) store_constants: bool,
 }
 
 /// Cuts `f` into chunks of about `chunk` instructions (never between a `sincos` and its `cos.of`).
@@ -340,6 +343,7 @@ pub(crate) fn plan(f: &Function, chunk: usize) -> Plan {
         chunks,
         slot,
         scratch_len: scratch_len as usize,
+        store_constants: true,
     }
 }
 
@@ -699,7 +703,8 @@ impl<'b> Emitter<'_, 'b, '_> {
         let mut stores: FxHashMap<usize, Vec<(usize, usize)>> = FxHashMap::default();
         for (j, res) in f.results.iter().enumerate() {
             for (k, v) in res.iter().enumerate() {
-                if range.contains(&v.index()) {
+                let constant = matches!(f.insts[v.index()], Inst::Const(_));
+                if range.contains(&v.index()) && (plan.store_constants || !constant) {
                     stores.entry(v.index()).or_default().push((j, k));
                 }
             }

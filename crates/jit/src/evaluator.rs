@@ -73,6 +73,9 @@ struct Buffers<T> {
     in_table: Box<[*const f64]>,
     /// Every output array.
     out_table: Box<[*mut f64]>,
+    /// Whether any output has constant elements (the code does not store them; `run_io` writes
+    /// them into the caller's slice).
+    any_constants: bool,
 }
 
 // SAFETY: every pointer in the tables points into an `Array` these buffers own (or, during a
@@ -82,12 +85,40 @@ unsafe impl<T: Send> Send for Buffers<T> {}
 // SAFETY: as above; shared access reads the arrays and never writes the tables.
 unsafe impl<T: Sync> Sync for Buffers<T> {}
 
-impl<T: Copy + Default> Buffers<T> {
-    /// Zeroed buffers for `kernel`, elements of `T` (`f64` or `[f64; 2]`).
+/// An array element: one double or a two-lane pair.
+trait Element: Copy + Default {
+    /// `x` in every lane.
+    fn splat(x: f64) -> Self;
+}
+
+impl Element for f64 {
+    fn splat(x: f64) -> f64 {
+        x
+    }
+}
+
+impl Element for [f64; 2] {
+    fn splat(x: f64) -> [f64; 2] {
+        [x, x]
+    }
+}
+
+impl<T: Element> Buffers<T> {
+    /// Buffers for `kernel`, elements of `T` (`f64` or `[f64; 2]`): zeroed, except the constant
+    /// outputs ([`Kernel::constant_outputs`]), written here once because the code never does.
     fn new(kernel: &Kernel) -> Buffers<T> {
         let ir = kernel.ir();
         let inputs: Vec<Array<T>> = ir.inputs().iter().map(|d| Array::zeroed(d.len)).collect();
-        let outputs: Vec<Array<T>> = ir.outputs().iter().map(|d| Array::zeroed(d.len)).collect();
+        let mut outputs: Vec<Array<T>> =
+            ir.outputs().iter().map(|d| Array::zeroed(d.len)).collect();
+        let mut any_constants = false;
+        for (j, out) in outputs.iter_mut().enumerate() {
+            any_constants |= !kernel.constant_outputs(j).is_empty();
+            let out = out.as_mut_slice();
+            for &(i, c) in kernel.constant_outputs(j) {
+                out[i] = T::splat(c);
+            }
+        }
         let cache = Array::zeroed(ir.cache_len());
         let scratch = Array::zeroed(kernel.scratch_len());
         let in_table = inputs
@@ -103,6 +134,7 @@ impl<T: Copy + Default> Buffers<T> {
             scratch,
             in_table,
             out_table,
+            any_constants,
         }
     }
 }
@@ -147,7 +179,8 @@ fn check_len(kernel: &Kernel, i: usize, values: &[f64]) -> Result<()> {
 
 impl<T> Buffers<T> {
     /// [`Buffers::run`] with the main function's input `input` read from `values` and its output
-    /// `output` written to `dst` (the table entries restored after).
+    /// `output` written to `dst` (the table entries restored after). The output's constant
+    /// elements are not written (the code never stores them).
     ///
     /// # Safety
     /// As for [`Buffers::run`]; `values` and `dst` must point at arrays of the declared lengths
@@ -274,6 +307,11 @@ impl Evaluator {
                 .run_redirected(prelude, main, self.stale, input, v, output, d)
         };
         self.stale = false;
+        if self.bufs.any_constants {
+            for &(i, c) in self.kernel.constant_outputs(output) {
+                dst[i] = c;
+            }
+        }
     }
 }
 
@@ -356,6 +394,11 @@ impl EvaluatorX2 {
                 .run_redirected(prelude, main, self.stale, input, v, output, d)
         };
         self.stale = false;
+        if self.bufs.any_constants {
+            for &(i, c) in self.kernel.constant_outputs(output) {
+                dst[i] = [c, c];
+            }
+        }
     }
 
     /// Evaluates both lanes (the prelude first if a parameter array changed).

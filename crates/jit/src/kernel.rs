@@ -18,7 +18,7 @@ use crate::codegen::{Lanes, Mode, PairKind, Plan, codegen_err, define, define_pa
 use crate::error::{JitError, Result};
 use crate::evaluator::{Evaluator, EvaluatorX2};
 use crate::interp::check_arrays;
-use crate::ir::{ArrayDecl, Function, Ir};
+use crate::ir::{ArrayDecl, F64, Function, Inst, Ir};
 use crate::math;
 use crate::spec::KernelSpec;
 
@@ -31,8 +31,9 @@ use crate::spec::KernelSpec;
 /// output. Each is a sequence of chunks (one for small kernels) called in order with the same
 /// arguments; values cross chunks through `scratch`. In the two-lane variants every array element
 /// (scratch included) is a pair of doubles (lane 0, lane 1), so `n` elements span `2n` doubles.
-/// The code reads the input elements it needs, writes every output element and its scratch slots,
-/// and touches nothing else. Callers never need this: [`Kernel::eval`] and [`Evaluator`] are the
+/// The code reads the input elements it needs, writes every output element that is not a
+/// constant ([`Kernel::constant_outputs`]; those the callers write) and its scratch slots, and
+/// touches nothing else. Callers never need this: [`Kernel::eval`] and [`Evaluator`] are the
 /// safe interface.
 pub type RawKernelFn =
     unsafe extern "C" fn(inputs: *const *const f64, outputs: *const *mut f64, scratch: *mut f64);
@@ -99,6 +100,9 @@ struct Compiled {
     main_x2: Vec<RawKernelFn>,
     /// Scratch elements any chunk sequence needs (prelude and main run one after the other).
     scratch_len: usize,
+    /// Per output array, the `(index, value)` of the elements that are constants, which the
+    /// main function does not store ([`Kernel::constant_outputs`]).
+    constants: Vec<Vec<(usize, f64)>>,
     /// Owns the executable memory the pointers above point into.
     module: Mutex<Option<JITModule>>,
 }
@@ -229,7 +233,9 @@ impl Kernel {
         let mut fctx = FunctionBuilderContext::new();
         let has_prelude = !ir.prelude.is_empty();
         let prelude_plan = plan(&ir.prelude, options.chunk);
-        let main_plan = plan(&ir.main, options.chunk);
+        let mut main_plan = plan(&ir.main, options.chunk);
+        main_plan.store_constants = false;
+        let constants = constant_results(&ir.main);
         let scratch_len = prelude_plan.scratch_len.max(main_plan.scratch_len);
         let variants: &[Lanes] = if options.x2 {
             &[Lanes::One, Lanes::Two]
@@ -286,6 +292,7 @@ impl Kernel {
                 prelude_x2,
                 main_x2,
                 scratch_len,
+                constants,
                 module: Mutex::new(Some(module)),
             }),
         })
@@ -294,6 +301,15 @@ impl Kernel {
     /// The IR this kernel was compiled from.
     pub fn ir(&self) -> &Ir {
         &self.inner.ir
+    }
+
+    /// The elements of output array `j` that are constants, as `(index, value)` (panics if `j` is
+    /// out of range). The machine code does not store them on every call: an [`Evaluator`] or
+    /// [`EvaluatorX2`] writes them into its own outputs once, and [`Kernel::eval`] and the
+    /// `run_io` methods into the caller's slices. 86 of the tutorial's 110 `(M, F)` outputs are
+    /// constants (zeros and ones of the mass matrix).
+    pub fn constant_outputs(&self, j: usize) -> &[(usize, f64)] {
+        &self.inner.constants[j]
     }
 
     /// The input arrays, in call order (without the cache).
@@ -346,6 +362,11 @@ impl Kernel {
         // SAFETY: the lengths were checked against the declarations the code was generated from;
         // cache and scratch have the lengths the code was generated for.
         unsafe { run(&k.prelude, &k.main, ins, cache, scratch, outs) };
+        for (out, constants) in outputs.iter_mut().zip(&k.constants) {
+            for &(i, c) in constants {
+                out[i] = c;
+            }
+        }
         Ok(())
     }
 
@@ -398,6 +419,22 @@ impl Kernel {
     pub(crate) fn chunks_x2(&self) -> (&[RawKernelFn], &[RawKernelFn]) {
         (&self.inner.prelude_x2, &self.inner.main_x2)
     }
+}
+
+/// Per output array of `f`, the `(index, value)` of the results that are constants.
+fn constant_results(f: &Function) -> Vec<Vec<(usize, f64)>> {
+    f.results
+        .iter()
+        .map(|res| {
+            res.iter()
+                .enumerate()
+                .filter_map(|(k, v)| match f.insts[v.index()] {
+                    Inst::Const(F64(c)) => Some((k, c)),
+                    _ => None,
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Up to this many doubles of cache and scratch, [`Kernel::eval`] keeps them on the stack.

@@ -249,3 +249,50 @@ fn x2_run_io_equals_run_with_copies() {
     }));
     assert!(wrong.is_err());
 }
+
+/// Constant outputs (here `0`, `2.5` and a whole array of ones) are not stored by the machine
+/// code on every call: every way of running the kernel still delivers them, into its own buffers
+/// or into the caller's slices, even when those start out as NaN.
+#[test]
+fn constant_outputs_reach_every_caller() {
+    let a = Arena::new();
+    let (x, y, p) = (a.symbol("x"), a.symbol("y"), a.symbol("p"));
+    let varying = a.add(a.mul(x, p), a.sin(y));
+    let spec = KernelSpec::new("consts")
+        .input("u", [x, y])
+        .params("p", [p])
+        .output("f", [varying, a.int(0), a.float(2.5), a.mul(x, y)])
+        .output("ones", [a.int(1), a.int(1)]);
+    let opts = CompileOptions {
+        x2: true,
+        ..CompileOptions::default()
+    };
+    let k = Kernel::from_ir(Ir::lower(&a, &spec).unwrap(), &opts).unwrap();
+    assert_eq!(k.constant_outputs(0), &[(1, 0.0), (2, 2.5)]);
+    assert_eq!(k.constant_outputs(1), &[(0, 1.0), (1, 1.0)]);
+    let (u, pv) = ([0.5, -1.25], [3.0]);
+    let want_f = [0.5 * 3.0 + (-1.25f64).sin(), 0.0, 2.5, 0.5 * -1.25];
+    let (mut f, mut ones) = ([f64::NAN; 4], [f64::NAN; 2]);
+    k.eval(&[&u, &pv], &mut [&mut f, &mut ones]).unwrap();
+    assert_eq!((f, ones), (want_f, [1.0, 1.0]));
+    let mut ev = k.evaluator();
+    ev.set_input(0, &u).unwrap();
+    ev.set_input(1, &pv).unwrap();
+    ev.run();
+    assert_eq!((ev.output(0), ev.output(1)), (&want_f[..], &[1.0, 1.0][..]));
+    let mut dst = [f64::NAN; 4];
+    ev.run_io(0, &u, 0, &mut dst);
+    assert_eq!(dst, want_f);
+    let mut ones_dst = [f64::NAN; 2];
+    ev.run_io(0, &u, 1, &mut ones_dst);
+    assert_eq!(ones_dst, [1.0, 1.0]);
+    let mut ev2 = k.evaluator_x2().unwrap();
+    for lane in 0..2 {
+        ev2.set_lane(lane, 1, &pv).unwrap();
+    }
+    let u2 = [[0.5, 0.5], [-1.25, -1.25]];
+    let mut dst2 = [[f64::NAN; 2]; 4];
+    ev2.run_io(0, &u2, 0, &mut dst2);
+    assert_eq!(dst2, want_f.map(|v| [v, v]));
+    assert_eq!(ev2.output(1), &[[1.0; 2]; 2]);
+}
