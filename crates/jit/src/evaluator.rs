@@ -210,6 +210,7 @@ impl<T> Buffers<T> {
 /// The checks of a `run_io` call: panics unless input `input` has `values` elements and output
 /// `output` has `dst` elements; whether that input is constant (then it must go through the
 /// buffer, where the prelude reads it).
+#[inline]
 fn io_input_is_constant(
     kernel: &Kernel,
     input: usize,
