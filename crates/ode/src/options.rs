@@ -301,7 +301,8 @@ pub struct Options {
     /// The state is this many independent systems of equal size, interleaved: component `i`
     /// belongs to system `i mod norm_groups` (default 1). The error norm of a step is then the
     /// largest of the systems' own RMS norms (and the initial step the smallest of their own
-    /// choices), so every system meets its tolerance exactly as it would integrated alone while
+    /// choices, a system at rest not voting), so every system meets its tolerance exactly as it
+    /// would integrated alone while
     /// all take one step sequence — what a two-lane SIMD right-hand side needs. Two identical
     /// systems take exactly the steps of one. Explicit methods only (RADAU5, Rodas5P and BDF
     /// reject a value above 1); must divide the dimension.

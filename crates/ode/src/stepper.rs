@@ -146,7 +146,10 @@ pub(crate) fn hinit<S: System + ?Sized>(
 ) -> Result<f64, Error> {
     // With interleaved systems (`ctx.norm_groups`), every quantity is per system, each summed
     // in its own component order, and the smallest step wins: one system's choice is
-    // bit-identical to its choice alone.
+    // bit-identical to its choice alone. A system without information (a zero derivative, so
+    // that Hairer's rule falls back to its 1e-6 guesses) does not vote unless none has any: a
+    // system at rest would otherwise impose the fallback on its partners, and the error control
+    // checks every system's first step anyway.
     let n = x.len();
     let g = ctx.norm_groups.max(1);
     let hmax = ctx.h_max.min(span);
@@ -162,7 +165,21 @@ pub(crate) fn hinit<S: System + ?Sized>(
         s
     };
     let dnf = |j: usize| sums(j, &|i, sk| (f0[i] / sk).powi(2));
-    let mut h = f64::INFINITY;
+    // The smallest of the informed choices, else of all (a single system always votes).
+    let vote = |(informed, all): (f64, f64), h: f64, has_info: bool| {
+        (
+            if has_info { informed.min(h) } else { informed },
+            all.min(h),
+        )
+    };
+    let pick = |(informed, all): (f64, f64)| {
+        if informed < f64::INFINITY {
+            informed
+        } else {
+            all
+        }
+    };
+    let mut h = (f64::INFINITY, f64::INFINITY);
     for j in 0..g {
         let (dnf, dny) = (dnf(j), sums(j, &|i, sk| (x[i] / sk).powi(2)));
         let h_j = if dnf <= 1e-10 || dny <= 1e-10 {
@@ -170,14 +187,14 @@ pub(crate) fn hinit<S: System + ?Sized>(
         } else {
             (dny / dnf).sqrt() * 0.01
         };
-        h = h.min(h_j);
+        h = vote(h, h_j, g == 1 || dnf > 1e-10);
     }
-    h = h.min(hmax);
+    let h = pick(h).min(hmax);
     for i in 0..n {
         x1[i] = x[i] + h * f0[i];
     }
     ctx.rhs(sys, t + h, x1, f1)?;
-    let mut result = f64::INFINITY;
+    let mut result = (f64::INFINITY, f64::INFINITY);
     for j in 0..g {
         let der2 = sums(j, &|i, sk| ((f1[i] - f0[i]) / sk).powi(2)).sqrt() / h;
         let der12 = der2.abs().max(dnf(j).sqrt());
@@ -186,9 +203,13 @@ pub(crate) fn hinit<S: System + ?Sized>(
         } else {
             (0.01 / der12).powf(1.0 / f64::from(order))
         };
-        result = result.min((100.0 * h.abs()).min(h1).min(hmax));
+        result = vote(
+            result,
+            (100.0 * h.abs()).min(h1).min(hmax),
+            g == 1 || der12 > 1e-15,
+        );
     }
-    Ok(result)
+    Ok(pick(result))
 }
 
 /// An integration method driven step by step.

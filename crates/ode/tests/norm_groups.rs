@@ -135,6 +135,40 @@ fn an_easier_partner_does_not_change_the_steps() {
     }
 }
 
+/// A partner at rest (`x' = 0`, no information for the initial step) neither shortens the first
+/// step nor any other: the oscillator takes exactly its own steps. (Before the rest partner was
+/// kept out of the initial-step vote, it imposed Hairer's 1e-6 fallback on the pair: checked,
+/// the step sequences then differ.)
+#[test]
+fn a_partner_at_rest_does_not_change_the_steps() {
+    let mut pair_sys = FnSystem::new(4, |_t, x: &[f64], dx: &mut [f64]| {
+        dx[0] = x[2];
+        dx[2] = 2.0 * (1.0 - x[0] * x[0]) * x[2] - x[0];
+        dx[1] = 0.0;
+        dx[3] = 0.0;
+    });
+    for m in EXPLICIT {
+        let o = Options::new(m).rtol(1e-7).atol(1e-9);
+        let single = Solver::new(2)
+            .solve(&mut one_vdp(2.0), 0.0, 10.0, &[2.0, 0.0], &o)
+            .unwrap();
+        let pair = Solver::new(4)
+            .solve(
+                &mut pair_sys,
+                0.0,
+                10.0,
+                &[2.0, 0.3, 0.0, -0.7],
+                &o.clone().norm_groups(2),
+            )
+            .unwrap();
+        assert_eq!(pair.t, single.t, "{m:?}");
+        for (p, s) in pair.states().zip(single.states()) {
+            assert_eq!([p[0], p[2]], [s[0], s[1]], "{m:?}");
+            assert_eq!([p[1], p[3]], [0.3, -0.7], "{m:?}");
+        }
+    }
+}
+
 /// `norm_groups` must divide the dimension, be at least 1, and is for explicit methods only.
 #[test]
 fn bad_norm_groups_are_reported() {
