@@ -86,7 +86,7 @@ unsafe impl<T: Send> Send for Buffers<T> {}
 unsafe impl<T: Sync> Sync for Buffers<T> {}
 
 /// An array element: one double or a two-lane pair.
-trait Element: Copy + Default {
+pub(crate) trait Element: Copy + Default {
     /// `x` in every lane.
     fn splat(x: f64) -> Self;
 }
@@ -103,6 +103,14 @@ impl Element for [f64; 2] {
     }
 }
 
+/// Writes each `(index, value)` of `constants` ([`Kernel::constant_outputs`]) into `out`, in
+/// every lane: the output elements the machine code never stores.
+pub(crate) fn write_constants<T: Element>(out: &mut [T], constants: &[(usize, f64)]) {
+    for &(i, c) in constants {
+        out[i] = T::splat(c);
+    }
+}
+
 impl<T: Element> Buffers<T> {
     /// Buffers for `kernel`, elements of `T` (`f64` or `[f64; 2]`): zeroed, except the constant
     /// outputs ([`Kernel::constant_outputs`]), written here once because the code never does.
@@ -113,11 +121,9 @@ impl<T: Element> Buffers<T> {
             ir.outputs().iter().map(|d| Array::zeroed(d.len)).collect();
         let mut any_constants = false;
         for (j, out) in outputs.iter_mut().enumerate() {
-            any_constants |= !kernel.constant_outputs(j).is_empty();
-            let out = out.as_mut_slice();
-            for &(i, c) in kernel.constant_outputs(j) {
-                out[i] = T::splat(c);
-            }
+            let constants = kernel.constant_outputs(j);
+            any_constants |= !constants.is_empty();
+            write_constants(out.as_mut_slice(), constants);
         }
         let cache = Array::zeroed(ir.cache_len());
         let scratch = Array::zeroed(kernel.scratch_len());
@@ -309,9 +315,7 @@ impl Evaluator {
         };
         self.stale = false;
         if self.bufs.any_constants {
-            for &(i, c) in self.kernel.constant_outputs(output) {
-                dst[i] = c;
-            }
+            write_constants(dst, self.kernel.constant_outputs(output));
         }
     }
 }
@@ -396,9 +400,7 @@ impl EvaluatorX2 {
         };
         self.stale = false;
         if self.bufs.any_constants {
-            for &(i, c) in self.kernel.constant_outputs(output) {
-                dst[i] = [c, c];
-            }
+            write_constants(dst, self.kernel.constant_outputs(output));
         }
     }
 

@@ -16,7 +16,7 @@ use sinew_sym::Arena;
 
 use crate::codegen::{Lanes, Mode, PairKind, Plan, codegen_err, define, define_pair_helper, plan};
 use crate::error::{JitError, Result};
-use crate::evaluator::{Evaluator, EvaluatorX2};
+use crate::evaluator::{Evaluator, EvaluatorX2, write_constants};
 use crate::interp::check_arrays;
 use crate::ir::{ArrayDecl, F64, Function, Inst, Ir};
 use crate::math;
@@ -363,9 +363,7 @@ impl Kernel {
         // cache and scratch have the lengths the code was generated for.
         unsafe { run(&k.prelude, &k.main, ins, cache, scratch, outs) };
         for (out, constants) in outputs.iter_mut().zip(&k.constants) {
-            for &(i, c) in constants {
-                out[i] = c;
-            }
+            write_constants(out, constants);
         }
         Ok(())
     }
