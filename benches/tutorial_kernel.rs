@@ -155,11 +155,16 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
     let p = model.parameter_values.clone();
 
     let k = &compiled.mass_forcing;
-    let mut ev = k.evaluator();
-    for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
-        ev.set_input(i, a).expect("lengths of the model");
-    }
-    ev.run();
+    // An evaluator of `kernel` at the first check point, run once (prelude cached).
+    let ready = |kernel: &Kernel| {
+        let mut ev = kernel.evaluator();
+        for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
+            ev.set_input(i, a).expect("lengths of the model");
+        }
+        ev.run();
+        ev
+    };
+    let mut ev = ready(k);
     g.bench_function("jit evaluator (prelude cached)", |b| {
         b.iter(|| {
             ev.input_mut(1)[0] = black_box(x[0]);
@@ -211,19 +216,20 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
         contract: false,
         ..LowerOptions::default()
     };
+    let no_pairing = CompileOptions {
+        pair_calls: false,
+        ..CompileOptions::default()
+    };
     let unpaired = Kernel::from_ir(
         Ir::lower_with(&model.arena, &mass_forcing_spec(model), &uncontracted).expect("lowers"),
-        &CompileOptions {
-            pair_calls: false,
-            ..CompileOptions::default()
-        },
+        &no_pairing,
     )
     .expect("compiles");
-    let mut ev_unpaired = unpaired.evaluator();
-    for (i, a) in [&[t][..], &x, &r, &p].into_iter().enumerate() {
-        ev_unpaired.set_input(i, a).expect("lengths of the model");
-    }
-    ev_unpaired.run();
+    let mut ev_unpaired = ready(&unpaired);
+    // Library calls per lane but fused multiply-adds: the scalar kernel issue #3's f64x2 target
+    // was written against (before call pairing made the scalar kernel two-lane in its math).
+    let calls = Kernel::from_ir(k.ir().clone(), &no_pairing).expect("compiles");
+    let mut ev_calls = ready(&calls);
 
     // The same calls again, interleaved; SymPy's C (when linked) last, as the reference.
     let mut fns: Vec<Timed<'_>> = vec![
@@ -233,6 +239,14 @@ fn eval(c: &mut Criterion, model: &OdeModel, compiled: &CompiledModel) {
                 ev_unpaired.input_mut(1)[0] = black_box(x[0]);
                 ev_unpaired.run();
                 black_box(ev_unpaired.output(1)[9]);
+            }),
+        ),
+        (
+            "jit evaluator, library calls (fma, no call pairing)",
+            Box::new(|| {
+                ev_calls.input_mut(1)[0] = black_box(x[0]);
+                ev_calls.run();
+                black_box(ev_calls.output(1)[9]);
             }),
         ),
         (

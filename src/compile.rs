@@ -43,6 +43,9 @@ pub struct CompiledModel {
     rhs_x2: OnceLock<Result<Kernel, sinew_jit::JitError>>,
     /// `t, x, r, p → outputs`.
     pub outputs: Kernel,
+    /// The outputs kernel with its two-lane variant, compiled on first use by
+    /// [`Self::outputs_x2`].
+    outputs_x2: OnceLock<Result<Kernel, sinew_jit::JitError>>,
     /// `t, x, r, p, v → ∂(F − M v)/∂x` (n·n, row-major): with `v = ẋ`, `M⁻¹` times it is the
     /// Jacobian of the explicit right-hand side. `None` when compiled without it (explicit methods
     /// need none; implicit ones then difference the right-hand side).
@@ -348,6 +351,7 @@ impl CompiledModel {
             rhs_checks,
             rhs_x2: OnceLock::new(),
             outputs,
+            outputs_x2: OnceLock::new(),
             jacobian,
             mass_solver,
             constraints,
@@ -413,14 +417,13 @@ impl CompiledModel {
     /// The rhs kernel compiled with its two-lane (`f64x2`) variant, for paired simulation
     /// ([`crate::PairSimulator`]); compiled once, on first call, from any thread.
     pub fn rhs_x2(&self) -> Result<&Kernel, Error> {
-        let options = CompileOptions {
-            x2: true,
-            ..CompileOptions::default()
-        };
-        self.rhs_x2
-            .get_or_init(|| Kernel::from_ir(self.rhs.ir().clone(), &options))
-            .as_ref()
-            .map_err(|e| Error::Jit(e.clone()))
+        with_x2(&self.rhs_x2, &self.rhs)
+    }
+
+    /// The outputs kernel compiled with its two-lane (`f64x2`) variant, for the outputs of paired
+    /// runs (two samples per call); compiled once, on first call, from any thread.
+    pub fn outputs_x2(&self) -> Result<&Kernel, Error> {
+        with_x2(&self.outputs_x2, &self.outputs)
     }
 
     /// Number of states.
@@ -437,6 +440,20 @@ impl CompiledModel {
     pub fn n_parameters(&self) -> usize {
         self.parameter_names.len()
     }
+}
+
+/// `kernel` recompiled with its two-lane variant, once per `cell`.
+fn with_x2<'a>(
+    cell: &'a OnceLock<Result<Kernel, sinew_jit::JitError>>,
+    kernel: &Kernel,
+) -> Result<&'a Kernel, Error> {
+    let options = CompileOptions {
+        x2: true,
+        ..CompileOptions::default()
+    };
+    cell.get_or_init(|| Kernel::from_ir(kernel.ir().clone(), &options))
+        .as_ref()
+        .map_err(|e| Error::Jit(e.clone()))
 }
 
 #[cfg(test)]

@@ -18,9 +18,7 @@ use sinew_ode::{Options, Solver, System};
 use crate::compile::CompiledModel;
 use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
-use crate::simulate::{
-    ModelSystem, Resolved, SimOptions, Simulator, eval_outputs, resolve, stops_within,
-};
+use crate::simulate::{ModelSystem, Resolved, SimOptions, Simulator, resolve, stops_within};
 use crate::trajectory::Trajectory;
 
 /// The `2n`-dimensional system of two runs.
@@ -119,7 +117,8 @@ pub struct PairSimulator<'a> {
     sys: PairSystem<'a>,
     solver: Solver,
     single: Simulator<'a>,
-    outputs: sinew_jit::Evaluator,
+    /// The two-lane outputs evaluator, made on the first pair that needs outputs.
+    outputs: Option<EvaluatorX2>,
     with_outputs: bool,
 }
 
@@ -131,7 +130,7 @@ impl<'a> PairSimulator<'a> {
             sys: PairSystem::new(model)?,
             solver: Solver::new(2 * model.n_states()),
             single: Simulator::new(model),
-            outputs: model.outputs.evaluator(),
+            outputs: None,
             with_outputs: true,
         })
     }
@@ -220,17 +219,51 @@ impl<'a> PairSimulator<'a> {
             timing: Default::default(),
         });
         if self.with_outputs {
-            for (traj, r) in out.iter_mut().zip(rs) {
-                traj.outputs = eval_outputs(
-                    model,
-                    &mut self.outputs,
-                    &r.p,
-                    &r.schedule,
-                    &traj.t,
-                    &traj.x,
-                );
-            }
+            let ev = match &mut self.outputs {
+                Some(ev) => ev,
+                none => none.insert(model.outputs_x2().ok()?.evaluator_x2().ok()?),
+            };
+            let [a, b] = eval_outputs_pair(model, ev, rs, &solution.t, solution.states());
+            out[0].outputs = a;
+            out[1].outputs = b;
         }
         Some(out)
     }
+}
+
+/// The named outputs of both runs of a pair at their common sample times `t`, from the
+/// interleaved states (`[a_1, b_1, a_2, b_2, …]` per sample, the two-lane kernel's layout), one
+/// two-lane evaluation per sample.
+fn eval_outputs_pair<'s>(
+    model: &CompiledModel,
+    ev: &mut EvaluatorX2,
+    runs: [&Resolved; 2],
+    t: &[f64],
+    states: impl Iterator<Item = &'s [f64]>,
+) -> [Vec<(String, Vec<f64>)>; 2] {
+    for (lane, r) in runs.iter().enumerate() {
+        // Only a changed parameter set re-runs the prelude.
+        if ev.input(3).iter().zip(&r.p).any(|(v, &q)| v[lane] != q) {
+            for (v, &q) in ev.input_mut(3).iter_mut().zip(&r.p) {
+                v[lane] = q;
+            }
+        }
+    }
+    let n_out = model.output_names.len();
+    let mut cols: [Vec<Vec<f64>>; 2] = [0, 1].map(|_| vec![Vec::with_capacity(t.len()); n_out]);
+    for (&ts, xs) in t.iter().zip(states) {
+        ev.input_mut(0)[0] = [ts, ts];
+        ev.input_mut(1).copy_from_slice(xs.as_chunks::<2>().0);
+        for (lane, r) in runs.iter().enumerate() {
+            for (v, &u) in ev.input_mut(2).iter_mut().zip(r.schedule.value_at(ts)) {
+                v[lane] = u;
+            }
+        }
+        ev.run();
+        for (k, v) in ev.output(0).iter().enumerate() {
+            cols[0][k].push(v[0]);
+            cols[1][k].push(v[1]);
+        }
+    }
+    cols.map(|c| model.output_names.iter().cloned().zip(c).collect())
 }

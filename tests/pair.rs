@@ -82,8 +82,35 @@ fn identical_lanes_equal_a_single_run() {
             (a.stats.naccept, a.stats.nreject),
             (single.stats.naccept, single.stats.nreject)
         );
+        assert_eq!(a.outputs, b.outputs);
+        // The pair's outputs come from the two-lane outputs kernel, the single run's from the
+        // scalar one, at the same states: the same IR, so they differ only where a transcendental
+        // call of the scalar kernel found no partner and went to the C library (the inline
+        // two-lane math is within 2 ulp of it, crate docs of sinew-jit).
+        let names: Vec<&String> = a.outputs.iter().map(|(n, _)| n).collect();
+        assert_eq!(
+            names,
+            single.outputs.iter().map(|(n, _)| n).collect::<Vec<_>>()
+        );
+        let mut worst: f64 = 0.0;
+        for ((_, pa), (_, sa)) in a.outputs.iter().zip(&single.outputs) {
+            assert_eq!(pa.len(), single.t.len());
+            for (&p, &s) in pa.iter().zip(sa) {
+                worst = worst.max((p - s).abs() / s.abs().max(1e-300));
+            }
+        }
+        assert!(
+            worst <= OUTPUT_RTOL,
+            "{:?}: outputs differ by {worst:e}",
+            opts.method
+        );
     }
 }
+
+/// How far the paired and the single outputs may differ, relatively: a 2-ulp difference in a
+/// transcendental (2·2⁻⁵² ≈ 4.4e-16) amplified by the few operations after it in an output
+/// expression (condition numbers up to ~10 in the tutorial's musculotendon outputs).
+const OUTPUT_RTOL: f64 = 1e-14;
 
 /// Implicit methods are not paired: each run goes alone, bit-identical to `simulate`.
 #[test]
