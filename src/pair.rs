@@ -52,15 +52,10 @@ impl<'a> PairSystem<'a> {
 
     fn reset(&mut self, runs: [&Resolved; 2]) {
         for (lane, rs) in runs.into_iter().enumerate() {
-            let p = &rs.p;
-            if self.ev.input(3).iter().zip(p).any(|(v, &q)| v[lane] != q) {
-                for (v, &q) in self.ev.input_mut(3).iter_mut().zip(p) {
-                    v[lane] = q;
-                }
-            }
+            set_lane_parameters(&mut self.ev, lane, &rs.p);
             self.schedules[lane] = rs.schedule.clone();
             self.set_inputs(lane, f64::NEG_INFINITY);
-            self.fallback[lane].reset(p, rs.schedule.clone());
+            self.fallback[lane].reset(&rs.p, rs.schedule.clone());
         }
     }
 
@@ -242,12 +237,7 @@ fn eval_outputs_pair<'s>(
     states: impl Iterator<Item = &'s [f64]>,
 ) -> [Vec<(String, Vec<f64>)>; 2] {
     for (lane, r) in runs.iter().enumerate() {
-        // Only a changed parameter set re-runs the prelude.
-        if ev.input(3).iter().zip(&r.p).any(|(v, &q)| v[lane] != q) {
-            for (v, &q) in ev.input_mut(3).iter_mut().zip(&r.p) {
-                v[lane] = q;
-            }
-        }
+        set_lane_parameters(ev, lane, &r.p);
     }
     let n_out = model.output_names.len();
     let mut cols: [Vec<Vec<f64>>; 2] = [0, 1].map(|_| vec![Vec::with_capacity(t.len()); n_out]);
@@ -266,4 +256,14 @@ fn eval_outputs_pair<'s>(
         }
     }
     cols.map(|c| model.output_names.iter().cloned().zip(c).collect())
+}
+
+/// Writes `p` into lane `lane` of the parameter array (input 3) of `ev`, only if it differs:
+/// writing marks the prelude stale, and an unchanged parameter set need not re-run it.
+fn set_lane_parameters(ev: &mut EvaluatorX2, lane: usize, p: &[f64]) {
+    if ev.input(3).iter().zip(p).any(|(v, &q)| v[lane] != q) {
+        for (v, &q) in ev.input_mut(3).iter_mut().zip(p) {
+            v[lane] = q;
+        }
+    }
 }
