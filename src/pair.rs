@@ -60,10 +60,7 @@ impl<'a> PairSystem<'a> {
     }
 
     fn set_inputs(&mut self, lane: usize, t: f64) {
-        let r = self.schedules[lane].value_at(t);
-        for (v, &x) in self.ev.input_mut(2).iter_mut().zip(r) {
-            v[lane] = x;
-        }
+        write_lane(self.ev.input_mut(2), lane, self.schedules[lane].value_at(t));
     }
 }
 
@@ -90,9 +87,7 @@ impl System for PairSystem<'_> {
                 *s = v[lane];
             }
             self.fallback[lane].rhs(t, xs, ds);
-            for (v, &d) in dx.as_chunks_mut::<2>().0.iter_mut().zip(ds.iter()) {
-                v[lane] = d;
-            }
+            write_lane(dx.as_chunks_mut::<2>().0, lane, ds);
         }
     }
 
@@ -245,9 +240,7 @@ fn eval_outputs_pair<'s>(
         ev.input_mut(0)[0] = [ts, ts];
         ev.input_mut(1).copy_from_slice(xs.as_chunks::<2>().0);
         for (lane, r) in runs.iter().enumerate() {
-            for (v, &u) in ev.input_mut(2).iter_mut().zip(r.schedule.value_at(ts)) {
-                v[lane] = u;
-            }
+            write_lane(ev.input_mut(2), lane, r.schedule.value_at(ts));
         }
         ev.run();
         for (k, v) in ev.output(0).iter().enumerate() {
@@ -262,8 +255,13 @@ fn eval_outputs_pair<'s>(
 /// writing marks the prelude stale, and an unchanged parameter set need not re-run it.
 fn set_lane_parameters(ev: &mut EvaluatorX2, lane: usize, p: &[f64]) {
     if ev.input(3).iter().zip(p).any(|(v, &q)| v[lane] != q) {
-        for (v, &q) in ev.input_mut(3).iter_mut().zip(p) {
-            v[lane] = q;
-        }
+        write_lane(ev.input_mut(3), lane, p);
+    }
+}
+
+/// Copies `values` into lane `lane` of a two-lane array.
+fn write_lane(slots: &mut [[f64; 2]], lane: usize, values: &[f64]) {
+    for (v, &x) in slots.iter_mut().zip(values) {
+        v[lane] = x;
     }
 }
