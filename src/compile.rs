@@ -10,10 +10,10 @@ use std::sync::OnceLock;
 use std::time::Instant;
 
 use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec, OpCounts};
-use sinew_sym::{Expr, FxHashMap, Node};
+use sinew_sym::{Arena, Cmp, Expr, FxHashMap, Node};
 
 use crate::error::Error;
-use crate::explicit::{PIVOT_THRESHOLD, explicit_rhs, pivot_order};
+use crate::explicit::{ExplicitRhs, PIVOT_THRESHOLD, explicit_rhs, pivot_order};
 use crate::init::{InitError, InitOptions, levels, newton_with, residual_and_jacobian};
 use crate::linsolve::MassSolver;
 use crate::model::OdeModel;
@@ -34,8 +34,8 @@ pub struct CompiledModel {
     pub initial_state: Vec<f64>,
     /// `t, x, r, p → M (n·n, row-major), F (n)`.
     pub mass_forcing: Kernel,
-    /// `t, x, r, p → ẋ = M⁻¹F (n), pivot checks`: the solve unrolled in the kernel, the hot path of
-    /// every explicit method. See [`RhsChecks`] for the second output.
+    /// `t, x, r, p → ẋ = M⁻¹F (n), pivot checks, verdict (1)`: the solve unrolled in the kernel,
+    /// the hot path of every explicit method. See [`RhsChecks`] for the second and third outputs.
     pub rhs: Kernel,
     /// How to read the rhs kernel's pivot magnitudes.
     pub rhs_checks: RhsChecks,
@@ -66,7 +66,9 @@ pub struct CompiledModel {
 /// Layout of the rhs kernel's second output (present when `len() > 0`): the magnitudes of the
 /// `direct` non-constant pivots of the substitution rows (must be nonzero), then the `block` pivots
 /// of the dense elimination, then the block's largest magnitude `s` (a block pivot must exceed
-/// `b·ε·s`, the numeric solver's test).
+/// `b·ε·s`, the numeric solver's test). A third output, one value, is the kernel's own verdict
+/// on them: `1` exactly when [`RhsChecks::pass`] holds, `0` otherwise; the simulators read only
+/// that value per right-hand side.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RhsChecks {
     /// Number of direct-row pivots.
@@ -119,41 +121,34 @@ impl RhsChecks {
                 .zip(candidates)
                 .all(|(&p, &q)| p >= PIVOT_THRESHOLD * q)
     }
+}
 
-    /// [`RhsChecks::pass`] for both lanes of a two-lane checks output (element `i` is
-    /// `[lane0, lane1]`). Plain float compares (NaN fails every one), combined without branches:
-    /// this runs once per two-lane right-hand side.
-    #[inline]
-    pub fn pass_lanes(&self, values: &[[f64; 2]]) -> [bool; 2] {
-        let (d, b) = (self.direct, self.block);
-        let Some(v) = values.get(..self.len()) else {
-            return [false; 2];
-        };
-        let mut ok = [true; 2];
-        let (direct, rest) = v.split_at(d);
-        for p in direct {
-            for (ok, &p) in ok.iter_mut().zip(p) {
-                *ok &= (p > 0.0) & (p < f64::INFINITY);
-            }
-        }
-        if b == 0 {
-            return ok;
-        }
-        let (pivots, rest) = rest.split_at(b);
-        let (scale, candidates) = (rest[0], &rest[1..]);
-        for lane in 0..2 {
-            let tiny = scale[lane] * (f64::EPSILON * b as f64);
-            let mut pass = scale[lane] < f64::INFINITY;
-            for p in pivots {
-                pass &= p[lane] > tiny;
-            }
-            for (p, c) in pivots.iter().zip(candidates) {
-                pass &= p[lane] >= PIVOT_THRESHOLD * c[lane];
-            }
-            ok[lane] &= pass;
-        }
-        ok
+/// `1` when every test of [`RhsChecks::pass`] holds for the kernel's check values, else `0`
+/// (a NaN fails every comparison, so it gives `0`), as a product of selects: the hot loop reads
+/// this one value instead of testing the checks in Rust (on two lanes one vector compare tests
+/// both). The comparisons are `pass`'s, on the same doubles (`tiny` and `τ·q` rounded alike), so
+/// the two agree exactly; `p < ∞` is written `p ≤ f64::MAX`.
+fn checks_verdict(a: &Arena, e: &ExplicitRhs) -> Expr {
+    let (one, zero) = (a.int(1), a.int(0));
+    let test = |cmp, lhs, rhs| a.select(cmp, lhs, rhs, one, zero);
+    let finite = a.float(f64::MAX);
+    let mut factors = Vec::new();
+    for &p in &e.direct_pivots {
+        factors.push(test(Cmp::Gt, p, zero));
+        factors.push(test(Cmp::Le, p, finite));
     }
+    if let Some(scale) = e.block_scale {
+        factors.push(test(Cmp::Le, scale, finite));
+        let b = e.block_pivots.len() as f64;
+        let tiny = a.mul(scale, a.float(f64::EPSILON * b));
+        for &p in &e.block_pivots {
+            factors.push(test(Cmp::Gt, p, tiny));
+        }
+        for (&p, &q) in e.block_pivots.iter().zip(&e.block_candidates) {
+            factors.push(test(Cmp::Ge, p, a.mul(a.float(PIVOT_THRESHOLD), q)));
+        }
+    }
+    a.product(factors)
 }
 
 /// The static pivot order of the dense block of `M` (see [`crate::explicit`]): partial pivoting
@@ -277,7 +272,8 @@ impl CompiledModel {
             .collect();
         let mut rhs = spec("rhs", model).output("xdot", explicit.xdot.iter().copied());
         if !checks.is_empty() {
-            rhs = rhs.output("checks", checks);
+            let verdict = checks_verdict(a, &explicit);
+            rhs = rhs.output("checks", checks).output("verdict", [verdict]);
         }
         let outs = spec("outputs", model).output("y", model.outputs.iter().map(|(_, e)| *e));
         let jacobian_ir = if options.jacobian {
@@ -460,31 +456,44 @@ fn with_x2<'a>(
 mod tests {
     use super::*;
 
-    /// The scalar and two-lane forms of the pivot test agree on every mix of ordinary, tiny, zero,
-    /// infinite and NaN check values, and each test rejects what it should.
+    /// The kernel's verdict (`checks_verdict`, evaluated by the symbolic interpreter) is exactly
+    /// [`RhsChecks::pass`] on every mix of ordinary, tiny, zero, infinite and NaN check values,
+    /// and each test rejects what it should.
     #[test]
-    fn pivot_checks_agree_and_reject() {
+    fn the_kernel_verdict_is_the_pivot_test() {
         let c = RhsChecks {
             direct: 2,
             block: 3,
             candidates: 2,
         };
+        let a = Arena::new();
+        let v: Vec<Expr> = (0..8).map(|i| a.symbol(&format!("c{i}"))).collect();
+        let e = ExplicitRhs {
+            xdot: Vec::new(),
+            direct_pivots: v[0..2].to_vec(),
+            block_pivots: v[2..5].to_vec(),
+            block_scale: Some(v[5]),
+            block_candidates: v[6..8].to_vec(),
+        };
+        let verdict = checks_verdict(&a, &e);
+        let kernel_says = |vals: &[f64; 8]| {
+            let at = |x: Expr| v.iter().position(|&s| s == x).map(|i| vals[i]);
+            let got = a.eval_many(&[verdict], at).expect("all bound")[0];
+            assert!(got == 0.0 || got == 1.0, "{vals:?}: {got}");
+            got == 1.0
+        };
         // direct (2), pivots (3), scale, candidates (2)
         let good = [1.0, 2.0, 0.5, 0.4, 0.3, 1.0, 0.6, 0.9];
-        assert!(c.pass(&good));
+        assert!(c.pass(&good) && kernel_says(&good));
         let specials = [0.0, -1.0, 1e-300, f64::INFINITY, f64::NAN, 10.0];
         let mut seen_fail = 0;
         for i in 0..good.len() {
             for &s in &specials {
-                let mut v = good;
-                v[i] = s;
-                // lane 0 sees this case, lane 1 the good values, and the other way round
-                let mixed: Vec<[f64; 2]> = v.iter().zip(&good).map(|(&x, &g)| [x, g]).collect();
-                let flipped: Vec<[f64; 2]> = mixed.iter().map(|&[x, g]| [g, x]).collect();
-                let a = c.pass(&v);
-                assert_eq!(c.pass_lanes(&mixed), [a, true], "{v:?}");
-                assert_eq!(c.pass_lanes(&flipped), [true, a], "{v:?}");
-                seen_fail += usize::from(!a);
+                let mut vals = good;
+                vals[i] = s;
+                let pass = c.pass(&vals);
+                assert_eq!(kernel_says(&vals), pass, "{vals:?}");
+                seen_fail += usize::from(!pass);
             }
         }
         // a zero/negative/NaN/∞ direct pivot, a pivot at rounding level of the scale, an ∞ or

@@ -13,12 +13,15 @@
 //! takes its partner down and the failure report is the single run's.
 
 use sinew_jit::EvaluatorX2;
-use sinew_ode::{Options, Solver, System};
+use sinew_ode::{Options, Solution, Solver, System};
 
 use crate::compile::CompiledModel;
 use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
-use crate::simulate::{ModelSystem, Resolved, SimOptions, Simulator, resolve, stops_within};
+use crate::simulate::{
+    ModelSystem, Resolved, SimOptions, Simulator, reset_columns, resolve, set_rows,
+    set_run_options, zero_schedule,
+};
 use crate::trajectory::Trajectory;
 
 /// The `2n`-dimensional system of two runs.
@@ -36,7 +39,7 @@ struct PairSystem<'a> {
 impl<'a> PairSystem<'a> {
     fn new(model: &'a CompiledModel) -> Result<PairSystem<'a>, Error> {
         let ev = model.rhs_x2()?.evaluator_x2()?;
-        let zero = || InputSchedule::constant(vec![0.0; model.n_inputs()]);
+        let zero = || zero_schedule(model);
         Ok(PairSystem {
             model,
             ev,
@@ -50,12 +53,12 @@ impl<'a> PairSystem<'a> {
         })
     }
 
-    fn reset(&mut self, runs: [&Resolved; 2]) {
+    fn reset(&mut self, runs: [&Resolved<'_>; 2]) {
         for (lane, rs) in runs.into_iter().enumerate() {
-            set_lane_parameters(&mut self.ev, lane, &rs.p);
-            self.schedules[lane] = rs.schedule.clone();
+            set_lane_parameters(&mut self.ev, lane, rs.p);
+            self.schedules[lane].clone_from(rs.schedule);
             self.set_inputs(lane, f64::NEG_INFINITY);
-            self.fallback[lane].reset(&rs.p, rs.schedule.clone());
+            self.fallback[lane].reset(rs.p, rs.schedule);
         }
     }
 
@@ -75,12 +78,15 @@ impl System for PairSystem<'_> {
         let (dx2, _) = dx.as_chunks_mut::<2>();
         self.ev.input_mut(0)[0] = [t, t];
         self.ev.run_io(1, x2, 0, dx2);
-        let checks = self.model.rhs_checks;
-        if checks.is_empty() {
+        if self.model.rhs_checks.is_empty() {
             return;
         }
-        let ok = checks.pass_lanes(self.ev.output(1));
-        for lane in (0..2).filter(|&l| !ok[l]) {
+        // the kernel's verdict on its pivot checks ([`RhsChecks::pass`]), lane by lane
+        let verdict = self.ev.output(2)[0];
+        if verdict == [1.0, 1.0] {
+            return;
+        }
+        for lane in (0..2).filter(|&l| verdict[l] != 1.0) {
             // rare: this lane's in-kernel solve failed its pivot checks; solve it numerically
             let (xs, ds) = (&mut self.lane_x, &mut self.lane_dx);
             for (s, v) in xs.iter_mut().zip(x2.iter()) {
@@ -101,11 +107,17 @@ impl System for PairSystem<'_> {
 
 /// A reusable workspace for simulating runs of one model two at a time on one thread (explicit
 /// methods only). Keep one per thread; [`PairSimulator::simulate`] falls back to single runs
-/// wherever pairing does not apply.
+/// wherever pairing does not apply. Like [`Simulator`], it allocates nothing per pair once warm
+/// when the trajectories are reused ([`PairSimulator::simulate_into`]).
 pub struct PairSimulator<'a> {
     model: &'a CompiledModel,
     sys: PairSystem<'a>,
     solver: Solver,
+    options: Options,
+    solution: Solution,
+    /// The interleaved initial state of a pair.
+    x0: Vec<f64>,
+    zero_inputs: InputSchedule,
     single: Simulator<'a>,
     /// The two-lane outputs evaluator, made on the first pair that needs outputs.
     outputs: Option<EvaluatorX2>,
@@ -119,6 +131,10 @@ impl<'a> PairSimulator<'a> {
             model,
             sys: PairSystem::new(model)?,
             solver: Solver::new(2 * model.n_states()),
+            options: Options::default().norm_groups(2),
+            solution: Solution::new(2 * model.n_states()),
+            x0: vec![0.0; 2 * model.n_states()],
+            zero_inputs: zero_schedule(model),
             single: Simulator::new(model),
             outputs: None,
             with_outputs: true,
@@ -139,21 +155,73 @@ impl<'a> PairSimulator<'a> {
         scenarios: [&Scenario; 2],
         opts: &SimOptions,
     ) -> [Result<Trajectory, Error>; 2] {
-        let model = self.model;
-        let resolved = scenarios.map(|sc| resolve(model, sc));
-        let pairable = match &resolved {
-            [Ok(a), Ok(b)] => {
-                !opts.method.is_implicit() && a.t0 == b.t0 && a.t1 == b.t1 && a.t_eval == b.t_eval
-            }
-            _ => false,
-        };
-        if pairable
-            && let [Ok(a), Ok(b)] = &resolved
-            && let Some(pair) = self.paired([a, b], opts)
-        {
-            return pair.map(Ok);
+        let mut out = [Trajectory::default(), Trajectory::default()];
+        let [a, b] = &mut out;
+        let [ra, rb] = self.simulate_into(scenarios, opts, [a, b]);
+        let [ta, tb] = out;
+        [ra.map(|()| ta), rb.map(|()| tb)]
+    }
+
+    /// [`PairSimulator::simulate`] into `out`, reusing its buffers (see
+    /// [`Simulator::simulate_into`] for what `out` holds after each kind of error).
+    pub fn simulate_into(
+        &mut self,
+        scenarios: [&Scenario; 2],
+        opts: &SimOptions,
+        out: [&mut Trajectory; 2],
+    ) -> [Result<(), Error>; 2] {
+        let [oa, ob] = out;
+        if self.try_pair(scenarios, opts, [&mut *oa, &mut *ob]) {
+            return [Ok(()), Ok(())];
         }
-        scenarios.map(|sc| self.single.simulate(sc, opts))
+        let [sa, sb] = scenarios;
+        [
+            self.single.simulate_into(sa, opts, oa),
+            self.single.simulate_into(sb, opts, ob),
+        ]
+    }
+
+    /// The paired run into `out`; false if the pair does not apply (a scenario rejected, spans or
+    /// samples that differ, an implicit method) or its integration failed.
+    fn try_pair(
+        &mut self,
+        scenarios: [&Scenario; 2],
+        opts: &SimOptions,
+        out: [&mut Trajectory; 2],
+    ) -> bool {
+        let model = self.model;
+        let PairSimulator {
+            sys,
+            solver,
+            options,
+            solution,
+            x0,
+            zero_inputs,
+            outputs,
+            with_outputs,
+            ..
+        } = self;
+        let [Ok(a), Ok(b)] = scenarios.map(|sc| resolve(model, sc, zero_inputs)) else {
+            return false;
+        };
+        if opts.method.is_implicit() || a.t0 != b.t0 || a.t1 != b.t1 || a.t_eval != b.t_eval {
+            return false;
+        }
+        let outputs = if *with_outputs {
+            match outputs {
+                Some(ev) => Some(ev),
+                none => match model.outputs_x2().and_then(|k| Ok(k.evaluator_x2()?)) {
+                    Ok(ev) => Some(none.insert(ev)),
+                    Err(_) => return false,
+                },
+            }
+        } else {
+            None
+        };
+        paired(model, sys, solver, options, solution, x0, [&a, &b], opts) && {
+            fill_pair(model, solution, outputs, [&a, &b], out);
+            true
+        }
     }
 
     /// Simulates one scenario alone (the odd run of a sweep, or a partner that could not start).
@@ -165,59 +233,89 @@ impl<'a> PairSimulator<'a> {
         self.single.simulate(scenario, opts)
     }
 
-    /// The paired integration, or `None` if it failed.
-    fn paired(&mut self, rs: [&Resolved; 2], opts: &SimOptions) -> Option<[Trajectory; 2]> {
-        let model = self.model;
-        self.sys.reset(rs);
-        let (t0, t1) = (rs[0].t0, rs[0].t1);
-        let mut stops: Vec<f64> = rs
-            .iter()
-            .flat_map(|r| stops_within(&r.schedule, t0, t1))
-            .collect();
-        stops.sort_by(f64::total_cmp);
-        stops.dedup();
-        let x0: Vec<f64> = rs[0]
-            .x0
-            .iter()
-            .zip(&rs[1].x0)
-            .flat_map(|(&a, &b)| [a, b])
-            .collect();
-        let mut options = Options::new(opts.method)
-            .rtol(opts.rtol)
-            .atol(opts.atol)
-            .norm_groups(2)
-            .max_steps(opts.max_steps)
-            .tstops(stops);
-        options = match &rs[0].t_eval {
-            Some(te) => options.t_eval(te.clone()),
-            None => options.every_step(true),
-        };
-        let solution = self
-            .solver
-            .solve(&mut self.sys, t0, t1, &x0, &options)
-            .ok()?;
-        let mut out = [0, 1].map(|lane| Trajectory {
-            state_names: model.state_names.clone(),
-            t: solution.t.clone(),
-            x: solution
-                .states()
-                .map(|s| s.as_chunks::<2>().0.iter().map(|v| v[lane]).collect())
-                .collect(),
-            outputs: Vec::new(),
-            stats: solution.stats,
-            failure: None,
-            timing: Default::default(),
-        });
-        if self.with_outputs {
-            let ev = match &mut self.outputs {
-                Some(ev) => ev,
-                none => none.insert(model.outputs_x2().ok()?.evaluator_x2().ok()?),
-            };
-            let [a, b] = eval_outputs_pair(model, ev, rs, &solution.t, solution.states());
-            out[0].outputs = a;
-            out[1].outputs = b;
+    /// [`PairSimulator::simulate_one`] into `out`, reusing its buffers.
+    pub fn simulate_one_into(
+        &mut self,
+        scenario: &Scenario,
+        opts: &SimOptions,
+        out: &mut Trajectory,
+    ) -> Result<(), Error> {
+        self.single.simulate_into(scenario, opts, out)
+    }
+}
+
+/// Both lanes' trajectories from the paired solution `sol` into `out` (buffers reused), their
+/// outputs on the two-lane evaluator `outputs` (none: no outputs).
+fn fill_pair(
+    model: &CompiledModel,
+    sol: &Solution,
+    outputs: Option<&mut EvaluatorX2>,
+    rs: [&Resolved<'_>; 2],
+    out: [&mut Trajectory; 2],
+) {
+    let [a, b] = out;
+    for (lane, o) in [&mut *a, &mut *b].into_iter().enumerate() {
+        o.state_names.clone_from(&model.state_names);
+        o.t.clone_from(&sol.t);
+        let rows = sol
+            .states()
+            .map(|s| s.as_chunks::<2>().0.iter().map(move |v| v[lane]));
+        set_rows(&mut o.x, rows);
+        o.stats = sol.stats;
+        o.failure = None;
+        o.timing = Default::default();
+    }
+    match outputs {
+        Some(ev) => {
+            reset_columns(model, &mut a.outputs);
+            reset_columns(model, &mut b.outputs);
+            eval_outputs_pair(
+                ev,
+                rs,
+                &sol.t,
+                sol.states(),
+                [&mut a.outputs, &mut b.outputs],
+            );
         }
-        Some(out)
+        None => {
+            a.outputs.clear();
+            b.outputs.clear();
+        }
+    }
+}
+
+/// The paired integration of `rs` into `solution`; false if it failed (the caller redoes the runs
+/// alone).
+#[allow(clippy::too_many_arguments)]
+fn paired(
+    model: &CompiledModel,
+    sys: &mut PairSystem<'_>,
+    solver: &mut Solver,
+    options: &mut Options,
+    solution: &mut Solution,
+    x0: &mut Vec<f64>,
+    rs: [&Resolved<'_>; 2],
+    opts: &SimOptions,
+) -> bool {
+    sys.reset(rs);
+    let (t0, t1) = (rs[0].t0, rs[0].t1);
+    set_run_options(
+        options,
+        opts,
+        &[rs[0].schedule, rs[1].schedule],
+        t0,
+        t1,
+        rs[0].t_eval,
+    );
+    x0.clear();
+    x0.extend(rs[0].x0.iter().zip(rs[1].x0).flat_map(|(&a, &b)| [a, b]));
+    debug_assert_eq!(x0.len(), 2 * model.n_states());
+    match solver.solve_into(sys, t0, t1, x0, options, solution) {
+        Ok(()) => true,
+        Err(f) => {
+            *solution = *f.solution;
+            false
+        }
     }
 }
 
@@ -225,17 +323,16 @@ impl<'a> PairSimulator<'a> {
 /// interleaved states (`[a_1, b_1, a_2, b_2, …]` per sample, the two-lane kernel's layout), one
 /// two-lane evaluation per sample.
 fn eval_outputs_pair<'s>(
-    model: &CompiledModel,
     ev: &mut EvaluatorX2,
-    runs: [&Resolved; 2],
+    runs: [&Resolved<'_>; 2],
     t: &[f64],
     states: impl Iterator<Item = &'s [f64]>,
-) -> [Vec<(String, Vec<f64>)>; 2] {
+    cols: [&mut Vec<(String, Vec<f64>)>; 2],
+) {
     for (lane, r) in runs.iter().enumerate() {
-        set_lane_parameters(ev, lane, &r.p);
+        set_lane_parameters(ev, lane, r.p);
     }
-    let n_out = model.output_names.len();
-    let mut cols: [Vec<Vec<f64>>; 2] = [0, 1].map(|_| vec![Vec::with_capacity(t.len()); n_out]);
+    let [a, b] = cols;
     for (&ts, xs) in t.iter().zip(states) {
         ev.input_mut(0)[0] = [ts, ts];
         ev.input_mut(1).copy_from_slice(xs.as_chunks::<2>().0);
@@ -243,12 +340,11 @@ fn eval_outputs_pair<'s>(
             write_lane(ev.input_mut(2), lane, r.schedule.value_at(ts));
         }
         ev.run();
-        for (k, v) in ev.output(0).iter().enumerate() {
-            cols[0][k].push(v[0]);
-            cols[1][k].push(v[1]);
+        for ((v, (_, ca)), (_, cb)) in ev.output(0).iter().zip(a.iter_mut()).zip(b.iter_mut()) {
+            ca.push(v[0]);
+            cb.push(v[1]);
         }
     }
-    cols.map(|c| model.output_names.iter().cloned().zip(c).collect())
 }
 
 /// Writes `p` into lane `lane` of the parameter array (input 3) of `ev`, only if it differs:

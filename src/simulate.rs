@@ -9,13 +9,13 @@
 use std::time::Instant;
 
 use sinew_jit::Evaluator;
-use sinew_ode::{Method, Options, Solver, System};
+use sinew_ode::{Method, Options, Solution, Solver, System};
 
 use crate::compile::CompiledModel;
 use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
 use crate::linsolve::MassSolver;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Timing, Trajectory};
 
 /// Integrator choice and tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,21 +77,22 @@ impl<'a> ModelSystem<'a> {
             sol: vec![0.0; model.n_states()],
             failure: None,
         };
-        sys.reset(p, schedule);
+        sys.reset(p, &schedule);
         sys
     }
 
     /// Makes the system ready for a new run at parameters `p` with inputs `schedule` (the kernels
-    /// recompute their parameter caches only if `p` changed).
-    pub fn reset(&mut self, p: &[f64], schedule: InputSchedule) {
-        let r0 = schedule.value_at(f64::NEG_INFINITY).to_vec();
-        self.schedule = schedule;
+    /// recompute their parameter caches only if `p` changed; the schedule is copied into this
+    /// system's buffers, so a warm system allocates nothing).
+    pub fn reset(&mut self, p: &[f64], schedule: &InputSchedule) {
+        self.schedule.clone_from(schedule);
+        let r0 = self.schedule.value_at(f64::NEG_INFINITY);
         let evs = [Some(&mut self.rhs), Some(&mut self.mf), self.jac.as_mut()];
         for e in evs.into_iter().flatten() {
             if e.input(3) != p {
                 e.input_mut(3).copy_from_slice(p);
             }
-            e.input_mut(2).copy_from_slice(&r0);
+            e.input_mut(2).copy_from_slice(r0);
         }
         self.failure = None;
     }
@@ -134,8 +135,7 @@ impl<'a> ModelSystem<'a> {
         self.rhs.input_mut(0)[0] = t;
         // x read and ẋ written in place (no copies)
         self.rhs.run_io(1, x, 0, dx);
-        let checks = self.model.rhs_checks;
-        if checks.is_empty() || checks.pass(self.rhs.output(1)) {
+        if self.model.rhs_checks.is_empty() || self.rhs.output(2)[0] == 1.0 {
             true
         } else {
             self.solve_numeric(t, x, dx)
@@ -192,14 +192,15 @@ impl System for ModelSystem<'_> {
     }
 }
 
-/// The values a scenario resolves to against a model's defaults.
-pub(crate) struct Resolved {
+/// The values a scenario resolves to against a model's defaults, borrowed from either (resolving
+/// allocates nothing).
+pub(crate) struct Resolved<'s> {
     pub(crate) t0: f64,
     pub(crate) t1: f64,
-    pub(crate) x0: Vec<f64>,
-    pub(crate) p: Vec<f64>,
-    pub(crate) schedule: InputSchedule,
-    pub(crate) t_eval: Option<Vec<f64>>,
+    pub(crate) x0: &'s [f64],
+    pub(crate) p: &'s [f64],
+    pub(crate) schedule: &'s InputSchedule,
+    pub(crate) t_eval: Option<&'s [f64]>,
 }
 
 fn check_vec(what: &str, v: &[f64], n: usize) -> Result<(), Error> {
@@ -213,7 +214,13 @@ fn check_vec(what: &str, v: &[f64], n: usize) -> Result<(), Error> {
     Ok(())
 }
 
-pub(crate) fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, Error> {
+/// `sc` against `model`'s defaults; `zero_inputs` is the schedule of a scenario without one (all
+/// inputs zero, [`zero_schedule`]).
+pub(crate) fn resolve<'s>(
+    model: &'s CompiledModel,
+    sc: &'s Scenario,
+    zero_inputs: &'s InputSchedule,
+) -> Result<Resolved<'s>, Error> {
     let [t0, t1] = sc
         .t_span
         .ok_or_else(|| Error::Scenario("no t_span (give one in the scenario or --t-end)".into()))?;
@@ -222,18 +229,15 @@ pub(crate) fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, 
             "t_span [{t0}, {t1}] must be finite and increasing"
         )));
     }
-    let x0 = sc
-        .initial_state
-        .clone()
-        .unwrap_or_else(|| model.initial_state.clone());
+    let x0 = sc.initial_state.as_deref().unwrap_or(&model.initial_state);
     let p = sc
         .parameter_values
-        .clone()
-        .unwrap_or_else(|| model.parameter_values.clone());
+        .as_deref()
+        .unwrap_or(&model.parameter_values);
     // A non-finite entry is named (index and state or parameter) before the length check.
     for (what, v, names) in [
-        ("initial_state", &x0, &model.state_names),
-        ("parameter_values", &p, &model.parameter_names),
+        ("initial_state", x0, &model.state_names),
+        ("parameter_values", p, &model.parameter_names),
     ] {
         if let Some(i) = v.iter().position(|x| !x.is_finite())
             && v.len() == names.len()
@@ -244,12 +248,9 @@ pub(crate) fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, 
             )));
         }
     }
-    check_vec("initial_state", &x0, model.n_states())?;
-    check_vec("parameter_values", &p, model.n_parameters())?;
-    let schedule = sc
-        .input_schedule
-        .clone()
-        .unwrap_or_else(|| InputSchedule::constant(vec![0.0; model.n_inputs()]));
+    check_vec("initial_state", x0, model.n_states())?;
+    check_vec("parameter_values", p, model.n_parameters())?;
+    let schedule = sc.input_schedule.as_ref().unwrap_or(zero_inputs);
     schedule.validate(model.n_inputs(), "input_schedule")?;
     if let Some(te) = &sc.t_eval
         && (te.iter().any(|&t| !(t >= t0 && t <= t1)) || te.windows(2).any(|w| w[1] < w[0]))
@@ -264,8 +265,44 @@ pub(crate) fn resolve(model: &CompiledModel, sc: &Scenario) -> Result<Resolved, 
         x0,
         p,
         schedule,
-        t_eval: sc.t_eval.clone(),
+        t_eval: sc.t_eval.as_deref(),
     })
+}
+
+/// All inputs zero at all times: the schedule of a scenario that gives none.
+pub(crate) fn zero_schedule(model: &CompiledModel) -> InputSchedule {
+    InputSchedule::constant(vec![0.0; model.n_inputs()])
+}
+
+/// Sets the per-run fields of the integrator options `o` (kept by a simulator and reused, so
+/// its `t_eval` and `tstops` buffers are too): method, tolerances, step limit, the breaks of
+/// `schedule` inside `(t0, t1)` as stop times, and the samples.
+pub(crate) fn set_run_options(
+    o: &mut Options,
+    opts: &SimOptions,
+    schedules: &[&InputSchedule],
+    t0: f64,
+    t1: f64,
+    t_eval: Option<&[f64]>,
+) {
+    o.method = opts.method;
+    o.rtol = opts.rtol.into();
+    o.atol = opts.atol.into();
+    o.max_steps = opts.max_steps;
+    o.tstops.clear();
+    for s in schedules {
+        o.tstops
+            .extend(s.breaks.iter().copied().filter(|&b| b > t0 && b < t1));
+    }
+    match (t_eval, &mut o.t_eval) {
+        (Some(te), Some(buf)) => {
+            buf.clear();
+            buf.extend_from_slice(te);
+        }
+        (Some(te), none) => *none = Some(te.to_vec()),
+        (None, te) => *te = None,
+    }
+    o.every_step = t_eval.is_none();
 }
 
 /// Simulates `scenario` (missing fields: the model's defaults, inputs zero). Samples at `t_eval` if
@@ -280,14 +317,18 @@ pub fn simulate(
 }
 
 /// A reusable workspace for simulating one compiled model many times on one thread: the kernels'
-/// evaluators, the integrator's workspace and the outputs evaluator are allocated once, so a run
-/// allocates only its resolved scenario and its trajectory. Results are bit-identical to [`simulate`]'s (every run starts
-/// from a reset state: parameters reload the kernels' caches, the integrator picks its first step
-/// afresh).
+/// evaluators, the integrator's workspace and options, the raw solution and the outputs evaluator
+/// are allocated once. With [`Simulator::simulate_into`] and a reused [`Trajectory`], a run of the
+/// same shape as the last allocates nothing. Results are bit-identical to [`simulate`]'s (every
+/// run starts from a reset state: parameters reload the kernels' caches, the integrator picks its
+/// first step afresh).
 pub struct Simulator<'a> {
     model: &'a CompiledModel,
     sys: ModelSystem<'a>,
     solver: Solver,
+    options: Options,
+    solution: Solution,
+    zero_inputs: InputSchedule,
     outputs: Evaluator,
     with_outputs: bool,
 }
@@ -295,11 +336,14 @@ pub struct Simulator<'a> {
 impl<'a> Simulator<'a> {
     /// A workspace for `model`.
     pub fn new(model: &'a CompiledModel) -> Simulator<'a> {
-        let schedule = InputSchedule::constant(vec![0.0; model.n_inputs()]);
+        let zero_inputs = zero_schedule(model);
         Simulator {
             model,
-            sys: ModelSystem::new(model, &model.parameter_values, schedule),
+            sys: ModelSystem::new(model, &model.parameter_values, zero_inputs.clone()),
             solver: Solver::new(model.n_states()),
+            options: Options::default(),
+            solution: Solution::new(model.n_states()),
+            zero_inputs,
             outputs: model.outputs.evaluator(),
             with_outputs: true,
         }
@@ -318,25 +362,44 @@ impl<'a> Simulator<'a> {
         scenario: &Scenario,
         opts: &SimOptions,
     ) -> Result<Trajectory, Error> {
-        let rs = resolve(self.model, scenario)?;
+        let mut traj = Trajectory::default();
+        self.simulate_into(scenario, opts, &mut traj)?;
+        Ok(traj)
+    }
+
+    /// Simulates `scenario` into `out`, reusing its buffers: once `out` has held a run with as
+    /// many samples, a run allocates nothing (the sweep's hot loop). On an integration failure the
+    /// partial trajectory moves into [`Error::Integration`] and `out` is left empty; on a
+    /// rejected scenario `out` is unchanged.
+    pub fn simulate_into(
+        &mut self,
+        scenario: &Scenario,
+        opts: &SimOptions,
+        out: &mut Trajectory,
+    ) -> Result<(), Error> {
         let model = self.model;
-        self.sys.reset(&rs.p, rs.schedule.clone());
-        let mut options = Options::new(opts.method)
-            .rtol(opts.rtol)
-            .atol(opts.atol)
-            .max_steps(opts.max_steps)
-            .tstops(stops_within(&rs.schedule, rs.t0, rs.t1));
-        options = match &rs.t_eval {
-            Some(te) => options.t_eval(te.clone()),
-            None => options.every_step(true),
-        };
+        let rs = resolve(model, scenario, &self.zero_inputs)?;
+        self.sys.reset(rs.p, rs.schedule);
+        set_run_options(
+            &mut self.options,
+            opts,
+            &[rs.schedule],
+            rs.t0,
+            rs.t1,
+            rs.t_eval,
+        );
         let start = Instant::now();
-        let result = self
-            .solver
-            .solve(&mut self.sys, rs.t0, rs.t1, &rs.x0, &options);
+        let result = self.solver.solve_into(
+            &mut self.sys,
+            rs.t0,
+            rs.t1,
+            rs.x0,
+            &self.options,
+            &mut self.solution,
+        );
         let integrate_s = start.elapsed().as_secs_f64();
-        let (solution, failure) = match result {
-            Ok(s) => (s, None),
+        let failure = match result {
+            Ok(()) => None,
             Err(f) => {
                 let msg = match self.sys.failure {
                     Some((row, t)) => format!(
@@ -345,49 +408,75 @@ impl<'a> Simulator<'a> {
                     ),
                     None => format!("{} (last accepted t = {}, x = {:?})", f.error, f.t, f.x),
                 };
-                (*f.solution, Some(msg))
+                self.solution = *f.solution;
+                Some(msg)
             }
         };
-        let mut traj = Trajectory {
-            state_names: model.state_names.clone(),
-            x: solution.states().map(<[f64]>::to_vec).collect(),
-            t: solution.t,
-            outputs: Vec::new(),
-            stats: solution.stats,
-            failure,
-            timing: Default::default(),
+        let sol = &self.solution;
+        out.state_names.clone_from(&model.state_names);
+        out.t.clone_from(&sol.t);
+        set_rows(&mut out.x, sol.states().map(|s| s.iter().copied()));
+        out.stats = sol.stats;
+        out.timing = Timing {
+            integrate_s,
+            ..Timing::default()
         };
-        traj.timing.integrate_s = integrate_s;
         if self.with_outputs {
-            traj.outputs = eval_outputs(
+            eval_outputs(
                 model,
                 &mut self.outputs,
-                &rs.p,
-                &rs.schedule,
-                &traj.t,
-                &traj.x,
+                rs.p,
+                rs.schedule,
+                &out.t,
+                &out.x,
+                &mut out.outputs,
             );
+        } else {
+            out.outputs.clear();
         }
-        match traj.failure.clone() {
-            None => Ok(traj),
-            Some(message) => Err(Error::Integration {
-                message,
-                partial: Box::new(traj),
-            }),
+        out.failure = None;
+        match failure {
+            None => Ok(()),
+            Some(message) => {
+                let mut partial = Box::new(std::mem::take(out));
+                partial.failure = Some(message.clone());
+                Err(Error::Integration { message, partial })
+            }
         }
     }
 }
 
-/// The breaks strictly inside `(t0, t1)`.
-pub(crate) fn stops_within(s: &InputSchedule, t0: f64, t1: f64) -> Vec<f64> {
-    s.breaks
-        .iter()
-        .copied()
-        .filter(|&b| b > t0 && b < t1)
-        .collect()
+/// Copies `rows` into the rows of `x`, reusing the rows already there.
+pub(crate) fn set_rows<R: Iterator<Item = f64>>(
+    x: &mut Vec<Vec<f64>>,
+    rows: impl ExactSizeIterator<Item = R>,
+) {
+    x.truncate(rows.len());
+    let reused = x.len();
+    for (k, row) in rows.enumerate() {
+        if k < reused {
+            x[k].clear();
+            x[k].extend(row);
+        } else {
+            x.push(row.collect());
+        }
+    }
 }
 
-/// Every named output at every sample.
+/// Resizes `outputs` to the model's named outputs, each column empty (names and column buffers
+/// reused).
+pub(crate) fn reset_columns(model: &CompiledModel, outputs: &mut Vec<(String, Vec<f64>)>) {
+    let names = &model.output_names;
+    outputs.truncate(names.len());
+    for (slot, name) in outputs.iter_mut().zip(names) {
+        slot.0.clone_from(name);
+        slot.1.clear();
+    }
+    let have = outputs.len();
+    outputs.extend(names[have..].iter().map(|n| (n.clone(), Vec::new())));
+}
+
+/// Every named output at every sample, into `out` (buffers reused).
 pub(crate) fn eval_outputs(
     model: &CompiledModel,
     ev: &mut Evaluator,
@@ -395,19 +484,19 @@ pub(crate) fn eval_outputs(
     schedule: &InputSchedule,
     t: &[f64],
     x: &[Vec<f64>],
-) -> Vec<(String, Vec<f64>)> {
+    out: &mut Vec<(String, Vec<f64>)>,
+) {
     if ev.input(3) != p {
         ev.input_mut(3).copy_from_slice(p);
     }
-    let mut cols: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); model.output_names.len()];
+    reset_columns(model, out);
     for (ts, xs) in t.iter().zip(x) {
         ev.input_mut(0)[0] = *ts;
         ev.input_mut(1).copy_from_slice(xs);
         ev.input_mut(2).copy_from_slice(schedule.value_at(*ts));
         ev.run();
-        for (c, v) in cols.iter_mut().zip(ev.output(0)) {
+        for ((_, c), v) in out.iter_mut().zip(ev.output(0)) {
             c.push(*v);
         }
     }
-    model.output_names.iter().cloned().zip(cols).collect()
 }

@@ -44,6 +44,11 @@ fn the_threshold_test_rejects_the_order_once_it_is_poor() {
         ev.input_mut(1).copy_from_slice(&[s, 0.0, 0.0]);
         ev.run();
         assert_eq!(checks.pass(ev.output(1)), pass, "s = {s}");
+        assert_eq!(
+            ev.output(2),
+            [f64::from(u8::from(pass))],
+            "s = {s}: the kernel's verdict"
+        );
         if pass {
             // ẋ = (1, 1/(1+s), 1/(1+s)) from the kernel: a few roundings of O(1) values
             let want = 1.0 / (1.0 + s);
@@ -51,6 +56,23 @@ fn the_threshold_test_rejects_the_order_once_it_is_poor() {
                 assert!((g - w).abs() <= 1e-15, "s = {s}: {:?}", ev.output(0));
             }
         }
+    }
+}
+
+/// The two-lane kernel's verdict, lane by lane: a lane past the threshold (`s = 20`) fails while
+/// its partner (`s = 5`) passes, in either lane (what `PairSimulator` reads per right-hand side).
+#[test]
+fn the_two_lane_verdict_is_per_lane() {
+    let c = model();
+    let mut ev = c
+        .rhs_x2()
+        .expect("two-lane kernel")
+        .evaluator_x2()
+        .expect("evaluator");
+    for (s, want) in [([5.0, 20.0], [1.0, 0.0]), ([20.0, 5.0], [0.0, 1.0])] {
+        ev.input_mut(1).copy_from_slice(&[s, [0.0; 2], [0.0; 2]]);
+        ev.run();
+        assert_eq!(ev.output(2), [want], "s = {s:?}");
     }
 }
 

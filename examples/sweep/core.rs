@@ -677,26 +677,35 @@ fn resolve_metric(text: &str, field: &str, model: &CompiledModel) -> Result<Metr
     }
 }
 
-fn column(traj: &Trajectory, s: Source) -> Vec<f64> {
+/// Sample `k` of a state or output.
+fn sample(traj: &Trajectory, s: Source, k: usize) -> f64 {
     match s {
-        Source::State(i) => traj.x.iter().map(|x| x[i]).collect(),
-        Source::Output(i) => traj.outputs[i].1.clone(),
+        Source::State(i) => traj.x[k][i],
+        Source::Output(i) => traj.outputs[i].1[k],
     }
+}
+
+/// Samples of a state or output, in time order (no copy: the metrics run once per run).
+fn column(traj: &Trajectory, s: Source) -> impl ExactSizeIterator<Item = f64> + '_ {
+    let n = match s {
+        Source::State(_) => traj.x.len(),
+        Source::Output(i) => traj.outputs[i].1.len(),
+    };
+    (0..n).map(move |k| sample(traj, s, k))
 }
 
 fn metric(traj: &Trajectory, m: Metric) -> f64 {
     match m {
-        Metric::Final(s) => column(traj, s).last().copied().unwrap_or(f64::NAN),
-        Metric::Min(s) => column(traj, s).into_iter().fold(f64::INFINITY, f64::min),
-        Metric::Max(s) => column(traj, s)
-            .into_iter()
-            .fold(f64::NEG_INFINITY, f64::max),
+        Metric::Final(s) => column(traj, s).last().unwrap_or(f64::NAN),
+        Metric::Min(s) => column(traj, s).fold(f64::INFINITY, f64::min),
+        Metric::Max(s) => column(traj, s).fold(f64::NEG_INFINITY, f64::max),
         Metric::Integral(s) => {
-            let v = column(traj, s);
-            traj.t
-                .windows(2)
-                .zip(v.windows(2))
-                .map(|(t, y)| 0.5 * (t[1] - t[0]) * (y[0] + y[1]))
+            let n = column(traj, s).len().min(traj.t.len());
+            (1..n)
+                .map(|k| {
+                    let (t0, t1) = (traj.t[k - 1], traj.t[k]);
+                    0.5 * (t1 - t0) * (sample(traj, s, k - 1) + sample(traj, s, k))
+                })
                 .sum()
         }
     }
@@ -761,7 +770,10 @@ pub fn run_sweep_until(
         let (Metric::Final(s) | Metric::Min(s) | Metric::Max(s) | Metric::Integral(s)) = m;
         matches!(s, Source::Output(_))
     }) || plan.keeps_trajectories();
-    let prepare = |sc| prepare(compiled, constrained, sc);
+    let ready = Ready {
+        compiled,
+        constrained,
+    };
     let rows: Vec<Option<Row>> = if plan.lanes == 2 {
         // Make the two-lane kernel before the workers need it, so a compile error is reported once.
         compiled
@@ -772,45 +784,49 @@ pub fn run_sweep_until(
         let order = pairing_order(&plan.points, runs);
         let runs: Vec<usize> = order.iter().map(|&k| runs[k]).collect();
         let scenarios: Vec<Scenario> = order.iter().map(|&k| scenarios[k].clone()).collect();
-        let paired: Vec<Option<Row>> = pool.install(|| {
+        let paired: Vec<[Option<Row>; 2]> = pool.install(|| {
             runs.par_chunks(2)
                 .zip(scenarios.par_chunks(2))
                 .map_init(
                     || {
-                        PairSimulator::new(compiled)
+                        let sim = PairSimulator::new(compiled)
                             .expect("the two-lane kernel was compiled above")
-                            .with_outputs(needs_outputs)
+                            .with_outputs(needs_outputs);
+                        (sim, [Trajectory::default(), Trajectory::default()])
                     },
-                    |sim, (is, scs)| {
+                    |(sim, [ta, tb]), (is, scs)| {
                         if stop.load(Ordering::Relaxed) {
-                            return vec![None; is.len()];
+                            return [None, None];
                         }
-                        let ready: Vec<_> = scs.iter().map(prepare).collect();
-                        let results: Vec<Result<Result<Trajectory, Error>, String>> =
-                            match ready.as_slice() {
-                                [Ok(a), Ok(b)] => {
-                                    sim.simulate([a, b], &opts).map(Ok).into_iter().collect()
+                        let mut alone = |i: usize, sc: &Scenario, out: &mut Trajectory| {
+                            let r = ready
+                                .prepare(sc)
+                                .map(|sc| sim.simulate_one_into(&sc, &opts, out));
+                            tick();
+                            Some(finish(plan, i, r.map(|r| r.map(|()| &*out))))
+                        };
+                        match (is, scs) {
+                            (&[i, j], [a, b]) => match (ready.prepare(a), ready.prepare(b)) {
+                                (Ok(a), Ok(b)) => {
+                                    let [ra, rb] = sim.simulate_into([&a, &b], &opts, [ta, tb]);
+                                    tick();
+                                    tick();
+                                    [
+                                        Some(finish(plan, i, Ok(ra.map(|()| &*ta)))),
+                                        Some(finish(plan, j, Ok(rb.map(|()| &*tb)))),
+                                    ]
                                 }
-                                _ => ready
-                                    .into_iter()
-                                    .map(|r| r.map(|sc| sim.simulate_one(&sc, &opts)))
-                                    .collect(),
-                            };
-                        is.iter()
-                            .zip(results)
-                            .map(|(&i, r)| {
-                                tick();
-                                Some(finish(plan, i, r))
-                            })
-                            .collect()
+                                _ => [alone(i, &scs[0], ta), alone(j, &scs[1], ta)],
+                            },
+                            _ => [alone(is[0], &scs[0], ta), None],
+                        }
                     },
                 )
-                .flatten()
                 .collect()
         });
-        // back to run order
-        let mut rows = vec![None; paired.len()];
-        for (&k, row) in order.iter().zip(paired) {
+        // back to run order (an odd list's last chunk has one run and a padding `None`)
+        let mut rows = vec![None; runs.len()];
+        for (&k, row) in order.iter().zip(paired.into_iter().flatten()) {
             rows[k] = row;
         }
         rows
@@ -819,14 +835,19 @@ pub fn run_sweep_until(
             runs.par_iter()
                 .zip(scenarios.par_iter())
                 .map_init(
-                    || Simulator::new(compiled).with_outputs(needs_outputs),
-                    |sim, (&i, sc)| {
+                    || {
+                        let sim = Simulator::new(compiled).with_outputs(needs_outputs);
+                        (sim, Trajectory::default())
+                    },
+                    |(sim, out), (&i, sc)| {
                         if stop.load(Ordering::Relaxed) {
                             return None;
                         }
-                        let result = prepare(sc).map(|sc| sim.simulate(&sc, &opts));
+                        let result = ready
+                            .prepare(sc)
+                            .map(|sc| sim.simulate_into(&sc, &opts, out));
                         tick();
-                        Some(finish(plan, i, result))
+                        Some(finish(plan, i, result.map(|r| r.map(|()| &*out))))
                     },
                 )
                 .collect()
@@ -877,6 +898,20 @@ pub fn pairing_order(points: &[Vec<f64>], runs: &[usize]) -> Vec<usize> {
     order.into_iter().map(|(_, k)| k).collect()
 }
 
+/// What makes a run ready to start.
+#[derive(Clone, Copy)]
+struct Ready<'m> {
+    compiled: &'m CompiledModel,
+    /// Each run's initial state is made consistent with the constraints first.
+    constrained: bool,
+}
+
+impl Ready<'_> {
+    fn prepare<'s>(&self, sc: &'s Scenario) -> Result<Cow<'s, Scenario>, String> {
+        prepare(self.compiled, self.constrained, sc)
+    }
+}
+
 /// A run made ready: its scenario with a consistent initial state (constrained models) and a
 /// checked schedule, or why it cannot start.
 fn prepare<'s>(
@@ -902,8 +937,9 @@ fn prepare<'s>(
     Ok(sc)
 }
 
-/// The row of run `i` from its outcome: not started (`Err(message)`), or simulated.
-fn finish(plan: &Plan, i: usize, outcome: Result<Result<Trajectory, Error>, String>) -> Row {
+/// The row of run `i` from its outcome: not started (`Err(message)`), or simulated (the
+/// trajectory is copied only for a run whose trajectory is kept).
+fn finish(plan: &Plan, i: usize, outcome: Result<Result<&Trajectory, Error>, String>) -> Row {
     let mut row = Row {
         run: i,
         failure: None,
@@ -921,10 +957,10 @@ fn finish(plan: &Plan, i: usize, outcome: Result<Result<Trajectory, Error>, Stri
     match outcome {
         Err(message) => row.failure = Some(message),
         Ok(Ok(traj)) => {
-            row.metrics = plan.metrics.iter().map(|&m| metric(&traj, m)).collect();
-            row.stats = stats(&traj);
+            row.metrics = plan.metrics.iter().map(|&m| metric(traj, m)).collect();
+            row.stats = stats(traj);
             if plan.keeps_trajectory(i) {
-                row.trajectory = keep(traj);
+                row.trajectory = keep(traj.clone());
             }
         }
         Ok(Err(Error::Integration { message, partial })) => {

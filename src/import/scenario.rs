@@ -52,7 +52,7 @@ pub struct Scenario {
 
 /// Inputs held constant between breaks: `r(t) = values[0]` for `t < breaks[0]`, `values[i]` for
 /// `breaks[i-1] <= t < breaks[i]`, and the last vector for `t >= breaks[K-1]`.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, PartialEq, Deserialize, Serialize)]
 pub struct InputSchedule {
     /// Always [`InputSchedule::PIECEWISE_CONSTANT`].
     #[serde(rename = "type")]
@@ -101,24 +101,52 @@ impl InputSchedule {
                 ),
             ));
         }
-        finite_all(&self.breaks, &format!("{field}.breaks"))?;
+        // Field names are formatted only on error: a sweep validates every run's schedule.
+        if let Some(i) = self.breaks.iter().position(|x| !x.is_finite()) {
+            return Err(ImportError::invalid(
+                format!("{field}.breaks[{i}]"),
+                "value is not finite",
+            ));
+        }
         if let Some(i) = self.breaks.windows(2).position(|w| w[0] >= w[1]) {
             return Err(ImportError::invalid(
                 format!("{field}.breaks[{}]", i + 1),
                 "breaks must be strictly increasing",
             ));
         }
-        len(
-            &format!("{field}.values"),
-            self.breaks.len() + 1,
-            self.values.len(),
-        )?;
+        if self.values.len() != self.breaks.len() + 1 {
+            len(
+                &format!("{field}.values"),
+                self.breaks.len() + 1,
+                self.values.len(),
+            )?;
+        }
         for (i, v) in self.values.iter().enumerate() {
-            let f = format!("{field}.values[{i}]");
-            len(&f, m, v.len())?;
-            finite_all(v, &f)?;
+            if v.len() != m || v.iter().any(|x| !x.is_finite()) {
+                let f = format!("{field}.values[{i}]");
+                len(&f, m, v.len())?;
+                finite_all(v, &f)?;
+            }
         }
         Ok(())
+    }
+}
+
+impl Clone for InputSchedule {
+    fn clone(&self) -> Self {
+        InputSchedule {
+            kind: self.kind.clone(),
+            breaks: self.breaks.clone(),
+            values: self.values.clone(),
+        }
+    }
+
+    /// Field by field, reusing this schedule's buffers (no allocation when the shapes match: a
+    /// simulator taking each run's schedule).
+    fn clone_from(&mut self, source: &Self) {
+        self.kind.clone_from(&source.kind);
+        self.breaks.clone_from(&source.breaks);
+        self.values.clone_from(&source.values);
     }
 }
 

@@ -34,8 +34,9 @@ struct Scratch {
 ///
 /// Each method's buffers are allocated on its first use and reused by
 /// every later [`Solver::solve`] (parameter sweeps allocate only their
-/// output). No allocation happens per step except the growth of the output
-/// vectors.
+/// output, and nothing at all with [`Solver::solve_into`] and a reused
+/// [`Solution`]). No allocation happens per step except the growth of the
+/// output vectors.
 #[derive(Debug)]
 pub struct Solver {
     n: usize,
@@ -103,9 +104,41 @@ impl Solver {
         x0: &[f64],
         options: &Options,
     ) -> Result<Solution, Failure> {
+        self.solve_recycling(sys, t0, t1, x0, options, Solution::new(self.n))
+    }
+
+    /// [`Solver::solve`] writing into `out`, whose buffers are reused: a forward solve on a warm
+    /// solver allocates nothing when `out` already has room for the output (a sweep keeps one
+    /// `Solution` per thread). On failure the partial output moves into the [`Failure`] and
+    /// `out` is left empty.
+    pub fn solve_into<S: System + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        x0: &[f64],
+        options: &Options,
+        out: &mut Solution,
+    ) -> Result<(), Failure> {
+        let recycled = std::mem::take(out);
+        *out = self.solve_recycling(sys, t0, t1, x0, options, recycled)?;
+        Ok(())
+    }
+
+    /// [`Solver::solve`] recording into `sol`'s buffers (cleared first).
+    fn solve_recycling<S: System + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        x0: &[f64],
+        options: &Options,
+        mut sol: Solution,
+    ) -> Result<Solution, Failure> {
+        sol.reset(self.n);
         if t1 < t0 {
             let ro = reversed_options(options);
-            return match self.solve_forward(&mut Reversed(sys), -t0, -t1, x0, &ro) {
+            return match self.solve_forward(&mut Reversed(sys), -t0, -t1, x0, &ro, sol) {
                 Ok(mut sol) => {
                     unreverse_solution(&mut sol);
                     Ok(sol)
@@ -113,7 +146,7 @@ impl Solver {
                 Err(f) => Err(unreverse_failure(f)),
             };
         }
-        self.solve_forward(sys, t0, t1, x0, options)
+        self.solve_forward(sys, t0, t1, x0, options, sol)
     }
 
     /// [`Solver::solve`] for `t1 > t0` (and the input checks).
@@ -124,18 +157,16 @@ impl Solver {
         t1: f64,
         x0: &[f64],
         options: &Options,
+        mut sol: Solution,
     ) -> Result<Solution, Failure> {
         let n = self.n;
         if let Err(what) = self.check(sys, t0, t1, x0, options) {
-            let solution = Solution {
-                status: Status::Failed,
-                ..Solution::new(n)
-            };
+            sol.status = Status::Failed;
             return Err(Failure {
                 error: Error::BadInput { what },
                 t: t0,
                 x: x0.to_vec(),
-                solution: Box::new(solution),
+                solution: Box::new(sol),
             });
         }
         let sc = &mut self.scratch;
@@ -144,31 +175,31 @@ impl Solver {
                 let st = self
                     .dopri5
                     .get_or_insert_with(|| Box::new(Dopri5::new(Rk54::new(n))));
-                run(&mut **st, sc, sys, t0, t1, x0, options)
+                run(&mut **st, sc, sys, t0, t1, x0, options, sol)
             }
             Method::Tsit5 => {
                 let st = self
                     .tsit5
                     .get_or_insert_with(|| Box::new(Tsit5::new(Rk54::new(n))));
-                run(&mut **st, sc, sys, t0, t1, x0, options)
+                run(&mut **st, sc, sys, t0, t1, x0, options, sol)
             }
             Method::Dop853 => {
                 let st = self
                     .dop853
                     .get_or_insert_with(|| Box::new(Dop853::new(Dop853Stages::new(n))));
-                run(&mut **st, sc, sys, t0, t1, x0, options)
+                run(&mut **st, sc, sys, t0, t1, x0, options, sol)
             }
             Method::Radau5 => {
                 let st = self.radau5.get_or_insert_with(|| Box::new(Radau5::new(n)));
-                run(&mut **st, sc, sys, t0, t1, x0, options)
+                run(&mut **st, sc, sys, t0, t1, x0, options, sol)
             }
             Method::Rodas5P => {
                 let st = self.rodas.get_or_insert_with(|| Box::new(Rodas5P::new(n)));
-                run(&mut **st, sc, sys, t0, t1, x0, options)
+                run(&mut **st, sc, sys, t0, t1, x0, options, sol)
             }
             Method::Bdf => {
                 let st = self.bdf.get_or_insert_with(|| Box::new(Bdf::new(n)));
-                run(&mut **st, sc, sys, t0, t1, x0, options)
+                run(&mut **st, sc, sys, t0, t1, x0, options, sol)
             }
         }
     }
@@ -282,6 +313,7 @@ fn run<S: System + ?Sized, M: Stepper>(
     t1: f64,
     x0: &[f64],
     o: &Options,
+    mut sol: Solution,
 ) -> Result<Solution, Failure> {
     let n = x0.len();
     let mut ctx = Ctx {
@@ -296,9 +328,8 @@ fn run<S: System + ?Sized, M: Stepper>(
         need_dense: o.t_eval.is_some() || !o.events.is_empty(),
         norm_groups: o.norm_groups,
     };
-    let mut sol = Solution::new(n);
     // With output times the output's size is known (plus the steps if also requested): one
-    // allocation each instead of regrowing while integrating.
+    // allocation each instead of regrowing while integrating (none for a recycled solution).
     if let Some(te) = &o.t_eval
         && !o.every_step
     {

@@ -23,6 +23,16 @@ pub enum Method {
 }
 
 impl Method {
+    /// Every method, nonstiff first.
+    pub const ALL: [Method; 6] = [
+        Method::Dopri5,
+        Method::Tsit5,
+        Method::Dop853,
+        Method::Radau5,
+        Method::Rodas5P,
+        Method::Bdf,
+    ];
+
     /// Whether the method uses a Jacobian (and supports non-identity mass matrices).
     pub fn is_implicit(self) -> bool {
         matches!(self, Method::Radau5 | Method::Rodas5P | Method::Bdf)

@@ -71,6 +71,16 @@ impl Solution {
         }
     }
 
+    /// Empties the solution for an `n`-dimensional system, keeping its buffers' capacity.
+    pub(crate) fn reset(&mut self, n: usize) {
+        self.n = n;
+        self.t.clear();
+        self.x.clear();
+        self.events.clear();
+        self.stats = Stats::default();
+        self.status = Status::default();
+    }
+
     /// Number of output points.
     pub fn len(&self) -> usize {
         self.t.len()
@@ -90,7 +100,7 @@ impl Solution {
     }
 
     /// Iterator over the output states.
-    pub fn states(&self) -> impl Iterator<Item = &[f64]> {
+    pub fn states(&self) -> impl ExactSizeIterator<Item = &[f64]> + DoubleEndedIterator {
         self.x.chunks_exact(self.n.max(1))
     }
 

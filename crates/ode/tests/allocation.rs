@@ -5,7 +5,9 @@
 
 mod common;
 use common::*;
-use sinew_ode::{Event, FnSystem, MassKind, Method, Options, Solver, System, ToleranceMode};
+use sinew_ode::{
+    Event, FnSystem, MassKind, Method, Options, Solution, Solver, System, ToleranceMode,
+};
 
 // dhat's allocator counts every allocation (without unsafe code here).
 #[global_allocator]
@@ -39,15 +41,7 @@ fn count<S: System>(
 #[test]
 fn no_allocation_per_step() {
     let _profiler = dhat::Profiler::builder().testing().build();
-    let methods = [
-        Method::Dopri5,
-        Method::Tsit5,
-        Method::Dop853,
-        Method::Radau5,
-        Method::Rodas5P,
-        Method::Bdf,
-    ];
-    for m in methods {
+    for m in Method::ALL {
         // Explicit methods only over the non-stiff start of HIRES.
         let (short, long) = if m.is_implicit() {
             (1.0, HIRES_T1)
@@ -82,6 +76,41 @@ fn no_allocation_per_step() {
         assert_eq!(b_short, b_long, "{m:?} backward");
     }
     state_dependent_mass_case();
+    solve_into_case();
+}
+
+/// Called from [`no_allocation_per_step`]: with [`Solver::solve_into`] and a reused
+/// [`Solution`], a warm forward solve allocates nothing at all, whatever its number of steps
+/// and samples (the buffers keep the largest run's capacity), for every method.
+fn solve_into_case() {
+    for m in Method::ALL {
+        let t1 = if m.is_implicit() { HIRES_T1 } else { 1.0 };
+        let o = Options::new(m)
+            .rtol(1e-8)
+            .atol(1e-12)
+            .t_eval((0..=50).map(|k| t1 * f64::from(k) / 50.0).collect());
+        let mut solver = Solver::new(Hires.dim());
+        let mut out = Solution::new(Hires.dim());
+        solver
+            .solve_into(&mut Hires, 0.0, t1, &HIRES_Y0, &o, &mut out)
+            .unwrap();
+        let steps = out.stats.naccept;
+        let short = o.clone().t_eval(vec![0.0, 0.25 * t1, 0.5 * t1]);
+        let mut t_end = 0.0;
+        let n = allocations_during(|| {
+            solver
+                .solve_into(&mut Hires, 0.0, t1, &HIRES_Y0, &o, &mut out)
+                .unwrap();
+            solver
+                .solve_into(&mut Hires, 0.0, 0.5 * t1, &HIRES_Y0, &short, &mut out)
+                .unwrap();
+            t_end = out.last_time().unwrap();
+        });
+        println!("{m:?} solve_into: {n} allocations in two warm solves ({steps} steps)");
+        assert_eq!(n, 0, "{m:?}: a warm solve_into allocates");
+        assert_eq!(out.len(), 3, "{m:?}: the short run's samples");
+        assert_eq!(t_end, 0.5 * t1);
+    }
 }
 
 /// A decaying oscillator `x' = A x` written as `M(x) x' = M(x) A x` with a

@@ -4,14 +4,7 @@
 
 use sinew_ode::{Direction, Error, Event, FnSystem, Method, Options, Status, System, solve};
 
-const METHODS: [Method; 6] = [
-    Method::Dopri5,
-    Method::Tsit5,
-    Method::Dop853,
-    Method::Radau5,
-    Method::Rodas5P,
-    Method::Bdf,
-];
+const METHODS: [Method; 6] = Method::ALL;
 
 /// x' = cos(t) x, x = exp(sin t): non-autonomous (a wrong sign of t in the
 /// reversed problem shows at once), with an exact Jacobian for the

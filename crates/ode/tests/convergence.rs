@@ -113,14 +113,7 @@ fn tolerance_proportionality() {
     // Error must fall as rtol falls: monotonically, and by at least two
     // decades over four decades of rtol (the exact slope depends on the
     // controller; DOP853 is far more accurate than asked at loose rtol).
-    for method in [
-        Method::Dopri5,
-        Method::Tsit5,
-        Method::Dop853,
-        Method::Radau5,
-        Method::Rodas5P,
-        Method::Bdf,
-    ] {
+    for method in Method::ALL {
         let err = |rtol: f64| {
             let mut s = FnSystem::new(2, |_t, x: &[f64], dx: &mut [f64]| {
                 dx[0] = x[1];

@@ -5,14 +5,7 @@ use sinew_ode::{
     Direction, Error, Event, FnSystem, Method, Options, Solver, Status, System, solve,
 };
 
-const METHODS: [Method; 6] = [
-    Method::Dopri5,
-    Method::Tsit5,
-    Method::Dop853,
-    Method::Radau5,
-    Method::Rodas5P,
-    Method::Bdf,
-];
+const METHODS: [Method; 6] = Method::ALL;
 
 /// x' = -x + u(t), u piecewise constant switching at 0.5 and 1.5, set only
 /// in `enter_segment`. Records every rhs time to check segment discipline.
