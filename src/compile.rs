@@ -439,7 +439,7 @@ impl CompiledModel {
 }
 
 /// `kernel` recompiled with its two-lane variant, once per `cell`.
-fn with_x2<'a>(
+pub(crate) fn with_x2<'a>(
     cell: &'a OnceLock<Result<Kernel, sinew_jit::JitError>>,
     kernel: &Kernel,
 ) -> Result<&'a Kernel, Error> {

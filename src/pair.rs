@@ -18,6 +18,7 @@ use sinew_ode::{Options, Solution, Solver, System};
 use crate::compile::CompiledModel;
 use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
+use crate::selection::OutputSelection;
 use crate::simulate::{
     ModelSystem, Resolved, SimOptions, Simulator, reset_columns, resolve, set_rows,
     set_run_options, zero_schedule,
@@ -121,6 +122,8 @@ pub struct PairSimulator<'a> {
     single: Simulator<'a>,
     /// The two-lane outputs evaluator, made on the first pair that needs outputs.
     outputs: Option<EvaluatorX2>,
+    /// The outputs to evaluate: `None` for all the model's.
+    selection: Option<&'a OutputSelection>,
     with_outputs: bool,
 }
 
@@ -137,6 +140,7 @@ impl<'a> PairSimulator<'a> {
             zero_inputs: zero_schedule(model),
             single: Simulator::new(model),
             outputs: None,
+            selection: None,
             with_outputs: true,
         })
     }
@@ -145,6 +149,16 @@ impl<'a> PairSimulator<'a> {
     pub fn with_outputs(mut self, on: bool) -> PairSimulator<'a> {
         self.with_outputs = on;
         self.single = Simulator::new(self.model).with_outputs(on);
+        self
+    }
+
+    /// Trajectories carry only the outputs of `selection` (see
+    /// [`Simulator::with_output_selection`]); the pairs evaluate its kernel on two lanes.
+    pub fn with_output_selection(mut self, selection: &'a OutputSelection) -> PairSimulator<'a> {
+        self.with_outputs = true;
+        self.selection = Some(selection);
+        self.outputs = None;
+        self.single = Simulator::new(self.model).with_output_selection(selection);
         self
     }
 
@@ -198,6 +212,7 @@ impl<'a> PairSimulator<'a> {
             x0,
             zero_inputs,
             outputs,
+            selection,
             with_outputs,
             ..
         } = self;
@@ -210,7 +225,10 @@ impl<'a> PairSimulator<'a> {
         let outputs = if *with_outputs {
             match outputs {
                 Some(ev) => Some(ev),
-                none => match model.outputs_x2().and_then(|k| Ok(k.evaluator_x2()?)) {
+                none => match selection
+                    .map_or_else(|| model.outputs_x2(), |s| s.kernel_x2())
+                    .and_then(|k| Ok(k.evaluator_x2()?))
+                {
                     Ok(ev) => Some(none.insert(ev)),
                     Err(_) => return false,
                 },
@@ -218,8 +236,9 @@ impl<'a> PairSimulator<'a> {
         } else {
             None
         };
+        let names = selection.map_or(&model.output_names[..], |s| s.names());
         paired(model, sys, solver, options, solution, x0, [&a, &b], opts) && {
-            fill_pair(model, solution, outputs, [&a, &b], out);
+            fill_pair(model, solution, outputs, names, [&a, &b], out);
             true
         }
     }
@@ -245,11 +264,12 @@ impl<'a> PairSimulator<'a> {
 }
 
 /// Both lanes' trajectories from the paired solution `sol` into `out` (buffers reused), their
-/// outputs on the two-lane evaluator `outputs` (none: no outputs).
+/// outputs (named `names`) on the two-lane evaluator `outputs` (none: no outputs).
 fn fill_pair(
     model: &CompiledModel,
     sol: &Solution,
     outputs: Option<&mut EvaluatorX2>,
+    names: &[String],
     rs: [&Resolved<'_>; 2],
     out: [&mut Trajectory; 2],
 ) {
@@ -267,8 +287,8 @@ fn fill_pair(
     }
     match outputs {
         Some(ev) => {
-            reset_columns(model, &mut a.outputs);
-            reset_columns(model, &mut b.outputs);
+            reset_columns(names, &mut a.outputs);
+            reset_columns(names, &mut b.outputs);
             eval_outputs_pair(
                 ev,
                 rs,

@@ -15,6 +15,7 @@ use crate::compile::CompiledModel;
 use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
 use crate::linsolve::MassSolver;
+use crate::selection::OutputSelection;
 use crate::trajectory::{Timing, Trajectory};
 
 /// Integrator choice and tolerances.
@@ -330,6 +331,8 @@ pub struct Simulator<'a> {
     solution: Solution,
     zero_inputs: InputSchedule,
     outputs: Evaluator,
+    /// The names of what `outputs` computes: all the model's outputs, or a selection's.
+    output_names: &'a [String],
     with_outputs: bool,
 }
 
@@ -345,6 +348,7 @@ impl<'a> Simulator<'a> {
             solution: Solution::new(model.n_states()),
             zero_inputs,
             outputs: model.outputs.evaluator(),
+            output_names: &model.output_names,
             with_outputs: true,
         }
     }
@@ -353,6 +357,15 @@ impl<'a> Simulator<'a> {
     /// states skip them: one outputs-kernel call per sample saved.
     pub fn with_outputs(mut self, on: bool) -> Simulator<'a> {
         self.with_outputs = on;
+        self
+    }
+
+    /// Trajectories carry only the outputs of `selection` (made by
+    /// [`CompiledModel::select_outputs`] for this model), evaluated by its smaller kernel.
+    pub fn with_output_selection(mut self, selection: &'a OutputSelection) -> Simulator<'a> {
+        self.outputs = selection.kernel().evaluator();
+        self.output_names = selection.names();
+        self.with_outputs = true;
         self
     }
 
@@ -423,7 +436,7 @@ impl<'a> Simulator<'a> {
         };
         if self.with_outputs {
             eval_outputs(
-                model,
+                self.output_names,
                 &mut self.outputs,
                 rs.p,
                 rs.schedule,
@@ -463,10 +476,9 @@ pub(crate) fn set_rows<R: Iterator<Item = f64>>(
     }
 }
 
-/// Resizes `outputs` to the model's named outputs, each column empty (names and column buffers
+/// Resizes `outputs` to the named outputs `names`, each column empty (names and column buffers
 /// reused).
-pub(crate) fn reset_columns(model: &CompiledModel, outputs: &mut Vec<(String, Vec<f64>)>) {
-    let names = &model.output_names;
+pub(crate) fn reset_columns(names: &[String], outputs: &mut Vec<(String, Vec<f64>)>) {
     outputs.truncate(names.len());
     for (slot, name) in outputs.iter_mut().zip(names) {
         slot.0.clone_from(name);
@@ -478,7 +490,7 @@ pub(crate) fn reset_columns(model: &CompiledModel, outputs: &mut Vec<(String, Ve
 
 /// Every named output at every sample, into `out` (buffers reused).
 pub(crate) fn eval_outputs(
-    model: &CompiledModel,
+    names: &[String],
     ev: &mut Evaluator,
     p: &[f64],
     schedule: &InputSchedule,
@@ -489,7 +501,7 @@ pub(crate) fn eval_outputs(
     if ev.input(3) != p {
         ev.input_mut(3).copy_from_slice(p);
     }
-    reset_columns(model, out);
+    reset_columns(names, out);
     for (ts, xs) in t.iter().zip(x) {
         ev.input_mut(0)[0] = *ts;
         ev.input_mut(1).copy_from_slice(xs);

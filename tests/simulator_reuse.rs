@@ -3,7 +3,7 @@
 //! flags) leaks from one run into the next.
 
 use sinew::import::{load_checks, load_model};
-use sinew::{CompiledModel, SimOptions, Simulator, simulate};
+use sinew::{CompiledModel, PairSimulator, SimOptions, Simulator, simulate};
 
 #[test]
 fn reused_simulator_is_bit_identical_to_fresh_runs() {
@@ -33,4 +33,53 @@ fn reused_simulator_is_bit_identical_to_fresh_runs() {
     }
     assert_eq!(runs[0].x, runs[3].x, "the same run twice");
     assert_ne!(runs[0].x, runs[2].x, "the spring changed the motion");
+}
+
+/// A simulator (one lane or two) given an output selection returns just those outputs, in the
+/// selection's order, with the values the full outputs kernel computes: the same IR instructions
+/// evaluate them, but a transcendental call that the full scalar kernel evaluated two at a time
+/// inline may go to the math library in the smaller kernel (both within an ulp of the exact value),
+/// and the tendon force curve's cancellation near zero force amplifies that ulp. Measured: no
+/// difference here; over a 2,000-run Tsit5 sweep of `k` and the biceps level, the largest change of
+/// the `max:F_T_biceps` metric was 7e-13 relative; the bound is 1e-12 of the output's largest
+/// magnitude.
+#[test]
+fn output_selections_match_the_full_outputs() {
+    let model = load_model("tests/data/arm_lever.json").expect("model");
+    let checks = load_checks("tests/data/arm_lever_checks.json").expect("checks");
+    let compiled = CompiledModel::new(&model).expect("compile");
+    let names = [
+        compiled.output_names[2].as_str(),
+        compiled.output_names[0].as_str(),
+    ];
+    let selection = compiled.select_outputs(&names).expect("selection");
+    assert_eq!(selection.indices(), [2, 0]);
+    let pulse = &checks.scenarios[1];
+    let opts = SimOptions::default();
+    let full = simulate(&compiled, pulse, &opts).expect("full outputs");
+    let one = Simulator::new(&compiled)
+        .with_output_selection(&selection)
+        .simulate(pulse, &opts)
+        .expect("selected");
+    // the same run in both lanes takes the single run's steps exactly (tests/pair.rs)
+    let [two, _] = PairSimulator::new(&compiled)
+        .expect("two-lane kernel")
+        .with_output_selection(&selection)
+        .simulate([pulse, pulse], &opts);
+    let two = two.expect("paired");
+    for traj in [&one, &two] {
+        assert_eq!(traj.x, full.x);
+        let got: Vec<&str> = traj.outputs.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(got, names);
+        for ((_, sel), &k) in traj.outputs.iter().zip(selection.indices()) {
+            let reference = &full.outputs[k].1;
+            let scale = reference.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let gap = sel
+                .iter()
+                .zip(reference)
+                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            println!("{}: gap {gap:e} of scale {scale:e}", full.outputs[k].0);
+            assert!(gap <= 1e-12 * scale, "{}: {gap:e}", full.outputs[k].0);
+        }
+    }
 }

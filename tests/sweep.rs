@@ -16,7 +16,8 @@ const C: &str = "Symbol('c', positive=True)";
 const Q: &str = "Function('q')(Symbol('t'))";
 const U: &str = "Function('u')(Symbol('t'))";
 
-/// The oscillator with unit mass, `q(0) = 1`, `u(0) = 0`; output `power = c u²` (dissipation).
+/// The oscillator with unit mass, `q(0) = 1`, `u(0) = 0`; outputs `power = c u²` (dissipation)
+/// and `energy = (u² + k q²) / 2`.
 fn oscillator() -> (OdeModel, CompiledModel) {
     let doc = json!({
         "format": "sympy-ode/1",
@@ -28,7 +29,12 @@ fn oscillator() -> (OdeModel, CompiledModel) {
         "forcing": [U, format!("Add(Mul(Integer(-1), {K}, {Q}), Mul(Integer(-1), {C}, {U}))")],
         "parameter_values": [4.0, 0.5],
         "initial_state": [1.0, 0.0],
-        "outputs": {"power": format!("Mul({C}, Pow({U}, Integer(2)))")}
+        "outputs": {
+            "power": format!("Mul({C}, Pow({U}, Integer(2)))"),
+            "energy": format!(
+                "Mul(Rational(1, 2), Add(Pow({U}, Integer(2)), Mul({K}, Pow({Q}, Integer(2)))))"
+            )
+        }
     });
     let model = sinew::import::parse_model(&doc.to_string()).expect("valid model");
     let compiled =
@@ -234,7 +240,7 @@ fn bad_names_are_named_before_running() {
     ));
     assert_eq!(
         e,
-        "spec: metrics[1]: unknown state or output `zz` (the model has: q, u, power)"
+        "spec: metrics[1]: unknown state or output `zz` (the model has: q, u, energy, power)"
     );
     let e = plan_error(base(
         json!([{"name": "k", "low": 1, "high": 2}]),
@@ -365,6 +371,55 @@ fn selected_runs_keep_their_trajectories() {
         err.contains("trajectories.runs") && err.contains("24"),
         "{err}"
     );
+}
+
+/// Metrics that read one of the two outputs get a kernel of that output alone
+/// (`CompiledModel::select_outputs`), on one lane and on two: the metric equals the one computed
+/// from a direct simulation's full outputs bit for bit (the same instructions compute it, and with
+/// no transcendental call nothing can be evaluated differently), and the energy decays, as a
+/// damped oscillator's must.
+#[test]
+fn metrics_read_their_outputs_from_a_selection() {
+    let (model, compiled) = oscillator();
+    for lanes in [1, 2] {
+        let s = spec(json!({
+            "parameters": [{"name": "k", "low": 1, "high": 10}, {"name": "c", "low": 0.1, "high": 1}],
+            "design": {"kind": "latin_hypercube", "n": 6, "seed": 5},
+            "t_span": [0, 5], "n_samples": 51,
+            "metrics": ["max:energy", "final:energy", "final:q"],
+            "lanes": lanes
+        }));
+        let plan = Plan::new(&s, &compiled).unwrap();
+        let all: Vec<usize> = (0..plan.points.len()).collect();
+        let rows = sweep(&model, &compiled, &plan, &all, 2);
+        let opts = sinew::SimOptions {
+            rtol: 1e-6,
+            atol: 1e-8,
+            ..Default::default()
+        };
+        for r in &rows {
+            assert!(r.failure.is_none(), "run {}: {:?}", r.run, r.failure);
+            let direct = sinew::simulate(&compiled, &plan.scenario(&compiled, r.run), &opts);
+            let direct = direct.unwrap();
+            let energy = &direct
+                .outputs
+                .iter()
+                .find(|(n, _)| n == "energy")
+                .unwrap()
+                .1;
+            if lanes == 1 {
+                let max = energy.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                assert_eq!(r.metrics[0], max, "run {}", r.run);
+                assert_eq!(r.metrics[1], *energy.last().unwrap(), "run {}", r.run);
+            }
+            // E(0) = k/2 is the maximum; dissipation makes the final energy smaller
+            assert_eq!(r.metrics[0], 0.5 * r.params[0], "run {}", r.run);
+            assert!(r.metrics[1] < r.metrics[0], "run {}", r.run);
+        }
+    }
+    let e = compiled.select_outputs(&["energy", "nope"]).err().unwrap();
+    let e = e.to_string();
+    assert!(e.contains("`nope`") && e.contains("energy, power"), "{e}");
 }
 
 /// `lanes: 2` integrates runs in pairs on the two-lane kernel: every run still matches the analytic

@@ -391,6 +391,24 @@ enum Metric {
     Integral(Source),
 }
 
+impl Metric {
+    /// The state or output it reads.
+    fn source(self) -> Source {
+        let (Metric::Final(s) | Metric::Min(s) | Metric::Max(s) | Metric::Integral(s)) = self;
+        s
+    }
+
+    /// The same statistic of another source.
+    fn with_source(self, s: Source) -> Metric {
+        match self {
+            Metric::Final(_) => Metric::Final(s),
+            Metric::Min(_) => Metric::Min(s),
+            Metric::Max(_) => Metric::Max(s),
+            Metric::Integral(_) => Metric::Integral(s),
+        }
+    }
+}
+
 /// A validated spec against a compiled model: every name resolved, ready to run.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -766,10 +784,60 @@ pub fn run_sweep_until(
         .build()
         .map_err(|e| invalid("threads", e.to_string()))?;
     let opts = plan.options;
-    let needs_outputs = plan.metrics.iter().any(|m| {
-        let (Metric::Final(s) | Metric::Min(s) | Metric::Max(s) | Metric::Integral(s)) = m;
-        matches!(s, Source::Output(_))
-    }) || plan.keeps_trajectories();
+    // The outputs the metrics read get a kernel of their own (unless trajectories are kept: those
+    // list every output), and the metrics index that selection; no output read, none evaluated.
+    let mut read: Vec<usize> = plan
+        .metrics
+        .iter()
+        .filter_map(|m| match m.source() {
+            Source::Output(k) => Some(k),
+            Source::State(_) => None,
+        })
+        .collect();
+    read.sort_unstable();
+    read.dedup();
+    let selection = if plan.keeps_trajectories() || read.is_empty() {
+        None
+    } else {
+        let names: Vec<&str> = read
+            .iter()
+            .map(|&k| compiled.output_names[k].as_str())
+            .collect();
+        Some(
+            compiled
+                .select_outputs(&names)
+                .map_err(|e| invalid("metrics", e.to_string()))?,
+        )
+    };
+    let needs_outputs = !read.is_empty() || plan.keeps_trajectories();
+    let metrics: Vec<Metric> = match &selection {
+        None => plan.metrics.clone(),
+        Some(_) => plan
+            .metrics
+            .iter()
+            .map(|m| match m.source() {
+                Source::Output(k) => m.with_source(Source::Output(
+                    read.binary_search(&k).expect("listed above"),
+                )),
+                Source::State(_) => *m,
+            })
+            .collect(),
+    };
+    let metrics = &metrics[..];
+    let simulator = || {
+        let sim = Simulator::new(compiled);
+        match &selection {
+            Some(s) => sim.with_output_selection(s),
+            None => sim.with_outputs(needs_outputs),
+        }
+    };
+    let pair_simulator = || {
+        let sim = PairSimulator::new(compiled).expect("the two-lane kernel was compiled above");
+        match &selection {
+            Some(s) => sim.with_output_selection(s),
+            None => sim.with_outputs(needs_outputs),
+        }
+    };
     let ready = Ready {
         compiled,
         constrained,
@@ -789,10 +857,10 @@ pub fn run_sweep_until(
                 .zip(scenarios.par_chunks(2))
                 .map_init(
                     || {
-                        let sim = PairSimulator::new(compiled)
-                            .expect("the two-lane kernel was compiled above")
-                            .with_outputs(needs_outputs);
-                        (sim, [Trajectory::default(), Trajectory::default()])
+                        (
+                            pair_simulator(),
+                            [Trajectory::default(), Trajectory::default()],
+                        )
                     },
                     |(sim, [ta, tb]), (is, scs)| {
                         if stop.load(Ordering::Relaxed) {
@@ -803,7 +871,7 @@ pub fn run_sweep_until(
                                 .prepare(sc)
                                 .map(|sc| sim.simulate_one_into(&sc, &opts, out));
                             tick();
-                            Some(finish(plan, i, r.map(|r| r.map(|()| &*out))))
+                            Some(finish(plan, metrics, i, r.map(|r| r.map(|()| &*out))))
                         };
                         match (is, scs) {
                             (&[i, j], [a, b]) => match (ready.prepare(a), ready.prepare(b)) {
@@ -812,8 +880,8 @@ pub fn run_sweep_until(
                                     tick();
                                     tick();
                                     [
-                                        Some(finish(plan, i, Ok(ra.map(|()| &*ta)))),
-                                        Some(finish(plan, j, Ok(rb.map(|()| &*tb)))),
+                                        Some(finish(plan, metrics, i, Ok(ra.map(|()| &*ta)))),
+                                        Some(finish(plan, metrics, j, Ok(rb.map(|()| &*tb)))),
                                     ]
                                 }
                                 _ => [alone(i, &scs[0], ta), alone(j, &scs[1], ta)],
@@ -835,10 +903,7 @@ pub fn run_sweep_until(
             runs.par_iter()
                 .zip(scenarios.par_iter())
                 .map_init(
-                    || {
-                        let sim = Simulator::new(compiled).with_outputs(needs_outputs);
-                        (sim, Trajectory::default())
-                    },
+                    || (simulator(), Trajectory::default()),
                     |(sim, out), (&i, sc)| {
                         if stop.load(Ordering::Relaxed) {
                             return None;
@@ -847,7 +912,7 @@ pub fn run_sweep_until(
                             .prepare(sc)
                             .map(|sc| sim.simulate_into(&sc, &opts, out));
                         tick();
-                        Some(finish(plan, i, result.map(|r| r.map(|()| &*out))))
+                        Some(finish(plan, metrics, i, result.map(|r| r.map(|()| &*out))))
                     },
                 )
                 .collect()
@@ -939,7 +1004,12 @@ fn prepare<'s>(
 
 /// The row of run `i` from its outcome: not started (`Err(message)`), or simulated (the
 /// trajectory is copied only for a run whose trajectory is kept).
-fn finish(plan: &Plan, i: usize, outcome: Result<Result<&Trajectory, Error>, String>) -> Row {
+fn finish(
+    plan: &Plan,
+    metrics: &[Metric],
+    i: usize,
+    outcome: Result<Result<&Trajectory, Error>, String>,
+) -> Row {
     let mut row = Row {
         run: i,
         failure: None,
@@ -957,7 +1027,7 @@ fn finish(plan: &Plan, i: usize, outcome: Result<Result<&Trajectory, Error>, Str
     match outcome {
         Err(message) => row.failure = Some(message),
         Ok(Ok(traj)) => {
-            row.metrics = plan.metrics.iter().map(|&m| metric(traj, m)).collect();
+            row.metrics = metrics.iter().map(|&m| metric(traj, m)).collect();
             row.stats = stats(traj);
             if plan.keeps_trajectory(i) {
                 row.trajectory = keep(traj.clone());

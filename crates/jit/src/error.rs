@@ -63,6 +63,20 @@ pub enum JitError {
         /// Length passed.
         got: usize,
     },
+    /// An output element asked for is not in the kernel ([`crate::Ir::keep_outputs`]).
+    #[error(
+        "output array #{array} has {len} elements (and the kernel {arrays} arrays): no element {element}"
+    )]
+    NoSuchOutput {
+        /// Index of the output array asked for.
+        array: usize,
+        /// Element asked for.
+        element: usize,
+        /// Length of that array (0 if the array does not exist).
+        len: usize,
+        /// Number of output arrays of the kernel.
+        arrays: usize,
+    },
     /// The two-lane entry point was called on a kernel compiled without it.
     #[error(
         "this kernel was compiled without its two-lane (f64x2) variant; set CompileOptions::x2"

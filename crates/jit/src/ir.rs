@@ -5,6 +5,7 @@ use std::fmt;
 
 use sinew_sym::Cmp;
 
+use crate::error::JitError;
 use crate::op::{BinaryOp, MathFn, MathFn2, UnaryOp};
 
 /// An SSA value: the result of the instruction at the same position of its [`Function`].
@@ -306,6 +307,50 @@ impl Ir {
     /// Index of an output array by name.
     pub fn output_index(&self, name: &str) -> Option<usize> {
         self.outputs().iter().position(|a| a.name == name)
+    }
+
+    /// This kernel with output array `array` cut down to `elements` (in that order) and every
+    /// value no remaining output needs removed: each kept element is computed by the same
+    /// instructions as here. For runs that read only some outputs (a sweep's metrics). The
+    /// prelude and the cache layout are unchanged.
+    ///
+    /// ```
+    /// use sinew_jit::{Ir, KernelSpec};
+    /// use sinew_sym::{Arena, Func};
+    /// let a = Arena::new();
+    /// let x = a.symbol("x");
+    /// let spec = KernelSpec::new("k")
+    ///     .input("x", [x])
+    ///     .output("y", [a.func(Func::Exp, x), a.mul(x, x)]);
+    /// let ir = Ir::lower(&a, &spec)?;
+    /// let square = ir.keep_outputs(0, &[1])?;
+    /// assert_eq!(square.outputs()[0].len, 1);
+    /// assert_eq!(square.op_counts().calls(), 0); // the exp is gone
+    /// # Ok::<(), sinew_jit::JitError>(())
+    /// ```
+    pub fn keep_outputs(&self, array: usize, elements: &[usize]) -> Result<Ir, JitError> {
+        let arrays = self.main.outputs.len();
+        let all = self.main.results.get(array);
+        let len = all.map_or(0, Vec::len);
+        if let Some(&element) = elements.iter().find(|&&e| e >= len) {
+            return Err(JitError::NoSuchOutput {
+                array,
+                element,
+                len,
+                arrays,
+            });
+        }
+        let mut main = self.main.clone();
+        main.results[array] = elements
+            .iter()
+            .map(|&e| self.main.results[array][e])
+            .collect();
+        main.outputs[array].len = elements.len();
+        Ok(Ir {
+            name: self.name.clone(),
+            prelude: self.prelude.clone(),
+            main: crate::passes::dce(&main),
+        })
     }
 
     /// Counts of instructions by kind, prelude and main together.
