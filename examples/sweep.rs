@@ -261,11 +261,14 @@ fn run(argv: &[String]) -> Result<(), SweepError> {
     if let Err(e) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
         eprintln!("warning: no Ctrl-C handler ({e}); an interrupt loses the sweep");
     }
+    // The kernel of the outputs the metrics read is compiled here too, before the clock starts.
+    let outputs = core::SweepOutputs::new(&plan, &compiled)?;
     let t = Instant::now();
     let rows = core::run_sweep_until(
         &compiled,
         Some(&model),
         &plan,
+        &outputs,
         &runs,
         args.threads,
         &|| bar.inc(1),

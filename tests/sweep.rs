@@ -315,13 +315,23 @@ fn a_stopped_sweep_returns_its_finished_rows() {
     let all: Vec<usize> = (0..plan.points.len()).collect();
     let full = sweep(&model, &compiled, &plan, &all, 1);
     let (stop, done) = (AtomicBool::new(false), AtomicUsize::new(0));
+    let outputs = core::SweepOutputs::new(&plan, &compiled).unwrap();
     let tick = || {
         if done.fetch_add(1, Ordering::Relaxed) + 1 == 5 {
             stop.store(true, Ordering::Relaxed);
         }
     };
-    let part =
-        core::run_sweep_until(&compiled, Some(&model), &plan, &all, 1, &tick, &stop).unwrap();
+    let part = core::run_sweep_until(
+        &compiled,
+        Some(&model),
+        &plan,
+        &outputs,
+        &all,
+        1,
+        &tick,
+        &stop,
+    )
+    .unwrap();
     assert!(
         (5..all.len()).contains(&part.len()),
         "{} rows after a stop at 5",

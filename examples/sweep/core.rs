@@ -12,7 +12,8 @@ use serde::Deserialize;
 use sinew::import::{InputSchedule, Scenario};
 use sinew::ode::Method;
 use sinew::{
-    CompiledModel, Error, InitOptions, OdeModel, PairSimulator, SimOptions, Simulator, Trajectory,
+    CompiledModel, Error, InitOptions, OdeModel, OutputSelection, PairSimulator, SimOptions,
+    Simulator, Trajectory,
 };
 
 /// Everything that can be wrong with a spec, a command line or a shard file.
@@ -760,15 +761,84 @@ pub fn run_sweep(
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Row>, SweepError> {
     let never = AtomicBool::new(false);
-    run_sweep_until(compiled, model, plan, runs, threads, tick, &never)
+    let outputs = SweepOutputs::new(plan, compiled)?;
+    run_sweep_until(compiled, model, plan, &outputs, runs, threads, tick, &never)
+}
+
+/// What a sweep evaluates of the model's outputs: those its metrics read, by a kernel of their
+/// own (all of them when trajectories are kept, since those list every output; none when no
+/// metric reads one), and the metrics re-indexed to that selection. Made once per sweep, before
+/// the runs (it compiles).
+pub struct SweepOutputs {
+    selection: Option<OutputSelection>,
+    metrics: Vec<Metric>,
+    needed: bool,
+}
+
+impl SweepOutputs {
+    /// The outputs `plan`'s metrics read, compiled for `compiled` (and their two-lane kernel too
+    /// for a `lanes: 2` plan).
+    pub fn new(plan: &Plan, compiled: &CompiledModel) -> Result<SweepOutputs, SweepError> {
+        // The outputs the metrics read get a kernel of their own (unless trajectories are kept: those
+        // list every output), and the metrics index that selection; no output read, none evaluated.
+        let mut read: Vec<usize> = plan
+            .metrics
+            .iter()
+            .filter_map(|m| match m.source() {
+                Source::Output(k) => Some(k),
+                Source::State(_) => None,
+            })
+            .collect();
+        read.sort_unstable();
+        read.dedup();
+        let selection = if plan.keeps_trajectories() || read.is_empty() {
+            None
+        } else {
+            let names: Vec<&str> = read
+                .iter()
+                .map(|&k| compiled.output_names[k].as_str())
+                .collect();
+            Some(
+                compiled
+                    .select_outputs(&names)
+                    .map_err(|e| invalid("metrics", e.to_string()))?,
+            )
+        };
+        let needs_outputs = !read.is_empty() || plan.keeps_trajectories();
+        let metrics: Vec<Metric> = match &selection {
+            None => plan.metrics.clone(),
+            Some(_) => plan
+                .metrics
+                .iter()
+                .map(|m| match m.source() {
+                    Source::Output(k) => m.with_source(Source::Output(
+                        read.binary_search(&k).expect("listed above"),
+                    )),
+                    Source::State(_) => *m,
+                })
+                .collect(),
+        };
+        if plan.lanes == 2
+            && let Some(s) = &selection
+        {
+            s.kernel_x2().map_err(|e| invalid("lanes", e.to_string()))?;
+        }
+        Ok(SweepOutputs {
+            selection,
+            metrics,
+            needed: needs_outputs,
+        })
+    }
 }
 
 /// [`run_sweep`] that stops starting runs once `stop` is set (Ctrl-C): the runs already finished
 /// come back, in run order (a subset of `runs`, each row identical to an uninterrupted sweep's).
+#[allow(clippy::too_many_arguments)]
 pub fn run_sweep_until(
     compiled: &CompiledModel,
     model: Option<&OdeModel>,
     plan: &Plan,
+    outputs: &SweepOutputs,
     runs: &[usize],
     threads: usize,
     tick: &(dyn Fn() + Sync),
@@ -784,56 +854,18 @@ pub fn run_sweep_until(
         .build()
         .map_err(|e| invalid("threads", e.to_string()))?;
     let opts = plan.options;
-    // The outputs the metrics read get a kernel of their own (unless trajectories are kept: those
-    // list every output), and the metrics index that selection; no output read, none evaluated.
-    let mut read: Vec<usize> = plan
-        .metrics
-        .iter()
-        .filter_map(|m| match m.source() {
-            Source::Output(k) => Some(k),
-            Source::State(_) => None,
-        })
-        .collect();
-    read.sort_unstable();
-    read.dedup();
-    let selection = if plan.keeps_trajectories() || read.is_empty() {
-        None
-    } else {
-        let names: Vec<&str> = read
-            .iter()
-            .map(|&k| compiled.output_names[k].as_str())
-            .collect();
-        Some(
-            compiled
-                .select_outputs(&names)
-                .map_err(|e| invalid("metrics", e.to_string()))?,
-        )
-    };
-    let needs_outputs = !read.is_empty() || plan.keeps_trajectories();
-    let metrics: Vec<Metric> = match &selection {
-        None => plan.metrics.clone(),
-        Some(_) => plan
-            .metrics
-            .iter()
-            .map(|m| match m.source() {
-                Source::Output(k) => m.with_source(Source::Output(
-                    read.binary_search(&k).expect("listed above"),
-                )),
-                Source::State(_) => *m,
-            })
-            .collect(),
-    };
-    let metrics = &metrics[..];
+    let (selection, metrics) = (outputs.selection.as_ref(), &outputs.metrics[..]);
+    let needs_outputs = outputs.needed;
     let simulator = || {
         let sim = Simulator::new(compiled);
-        match &selection {
+        match selection {
             Some(s) => sim.with_output_selection(s),
             None => sim.with_outputs(needs_outputs),
         }
     };
     let pair_simulator = || {
         let sim = PairSimulator::new(compiled).expect("the two-lane kernel was compiled above");
-        match &selection {
+        match selection {
             Some(s) => sim.with_output_selection(s),
             None => sim.with_outputs(needs_outputs),
         }
@@ -851,7 +883,7 @@ pub fn run_sweep_until(
         // list: similar runs take similar steps, so the shared step sequence wastes less.
         let order = pairing_order(&plan.points, runs);
         let runs: Vec<usize> = order.iter().map(|&k| runs[k]).collect();
-        let scenarios: Vec<Scenario> = order.iter().map(|&k| scenarios[k].clone()).collect();
+        let scenarios: Vec<&Scenario> = order.iter().map(|&k| &scenarios[k]).collect();
         let paired: Vec<[Option<Row>; 2]> = pool.install(|| {
             runs.par_chunks(2)
                 .zip(scenarios.par_chunks(2))
@@ -884,9 +916,9 @@ pub fn run_sweep_until(
                                         Some(finish(plan, metrics, j, Ok(rb.map(|()| &*tb)))),
                                     ]
                                 }
-                                _ => [alone(i, &scs[0], ta), alone(j, &scs[1], ta)],
+                                _ => [alone(i, scs[0], ta), alone(j, scs[1], ta)],
                             },
-                            _ => [alone(is[0], &scs[0], ta), None],
+                            _ => [alone(is[0], scs[0], ta), None],
                         }
                     },
                 )

@@ -381,9 +381,10 @@ impl ErkMethod for Dop853Stages {
         sys: &mut S,
         t: f64,
         h: f64,
+        t_new: f64,
     ) -> Result<(), Error> {
         let n = self.x.len();
-        if ctx.need_dense {
+        if ctx.dense_needed(t_new) {
             for s in 13..16 {
                 self.stage(ctx, sys, s, h, t + C[s] * h)?;
             }

@@ -326,6 +326,8 @@ fn run<S: System + ?Sized, M: Stepper>(
         nsteps: 0,
         stats: Default::default(),
         need_dense: o.t_eval.is_some() || !o.events.is_empty(),
+        has_events: !o.events.is_empty(),
+        next_output: f64::INFINITY,
         norm_groups: o.norm_groups,
     };
     // With output times the output's size is known (plus the steps if also requested): one
@@ -373,6 +375,7 @@ fn run<S: System + ?Sized, M: Stepper>(
             return Err(fail(st, sol, &ctx, e));
         }
         while st.t() < tb {
+            ctx.next_output = t_eval.get(ie).copied().unwrap_or(f64::INFINITY);
             if let Err(e) = st.step(&mut ctx, sys, tb) {
                 return Err(fail(st, sol, &ctx, e));
             }

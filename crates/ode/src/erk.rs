@@ -36,14 +36,15 @@ pub(crate) trait ErkMethod {
         t_new: f64,
     ) -> Result<f64, Error>;
 
-    /// Makes the pending step of size `h` from `t` current, with its dense output when
-    /// `ctx.need_dense`.
+    /// Makes the pending step of size `h` from `t` to `t_new` current, with its dense output
+    /// when the driver will interpolate in it ([`Ctx::dense_needed`]).
     fn accept<S: System + ?Sized>(
         &mut self,
         ctx: &mut Ctx<'_>,
         sys: &mut S,
         t: f64,
         h: f64,
+        t_new: f64,
     ) -> Result<(), Error>;
 
     /// The current state.
@@ -130,7 +131,7 @@ impl<M: ErkMethod> Stepper for Erk<M> {
             };
             match self.ctrl.decide(h, err) {
                 Decision::Accept(mut hnew) => {
-                    self.method.accept(ctx, sys, self.t, h)?;
+                    self.method.accept(ctx, sys, self.t, h, t_new)?;
                     self.t_old = self.t;
                     self.t = t_new;
                     self.h_used = h;

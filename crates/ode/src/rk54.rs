@@ -182,8 +182,9 @@ impl<T: Pair54> ErkMethod for Rk54<T> {
         _sys: &mut S,
         _t: f64,
         h: f64,
+        t_new: f64,
     ) -> Result<(), Error> {
-        if ctx.need_dense {
+        if ctx.dense_needed(t_new) {
             T::dense(h, &self.x, &self.x_new, &self.k, &mut self.d);
         }
         self.k.swap(0, 6);

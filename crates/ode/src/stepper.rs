@@ -23,14 +23,25 @@ pub(crate) struct Ctx<'a> {
     pub(crate) nsteps: usize,
     /// Work counters.
     pub(crate) stats: Stats,
-    /// Whether dense output is needed (t_eval or events); DOP853 then
-    /// evaluates its three extra stages.
+    /// Whether dense output may be needed (t_eval or events).
     pub(crate) need_dense: bool,
+    /// Events are located by interpolating inside any step.
+    pub(crate) has_events: bool,
+    /// The next output time the driver has not produced yet (`+∞` when none is left): a step
+    /// ending before it is never interpolated.
+    pub(crate) next_output: f64,
     /// Interleaved independent systems in the state ([`crate::Options::norm_groups`]).
     pub(crate) norm_groups: usize,
 }
 
 impl Ctx<'_> {
+    /// Whether the driver will interpolate inside the accepted step ending at `t_new`: with
+    /// events always, with output times when the next one is not past `t_new`. The explicit
+    /// methods build their dense output (DOP853: three more stages) only then.
+    pub(crate) fn dense_needed(&self, t_new: f64) -> bool {
+        self.need_dense && (self.has_events || self.next_output <= t_new)
+    }
+
     /// Evaluate `dx = f(t, x)`, counting it and checking finiteness.
     pub(crate) fn rhs<S: System + ?Sized>(
         &mut self,
@@ -106,6 +117,24 @@ pub(crate) fn error_norm(
         return (s / n.max(1) as f64).sqrt();
     }
     let m = (n / groups).max(1) as f64;
+    if groups == 2 {
+        // Two interleaved systems (a pair of runs): both sums in one pass over the pairs, each in
+        // its own components' order (so exactly the strided loop's sums), which vectorizes.
+        let mut s = [0.0_f64; 2];
+        let pairs = e
+            .chunks_exact(2)
+            .zip(x0.chunks_exact(2))
+            .zip(x1.chunks_exact(2))
+            .zip(rtol.chunks_exact(2).zip(atol.chunks_exact(2)));
+        for (((e, x0), x1), (rtol, atol)) in pairs {
+            for lane in 0..2 {
+                let sk = atol[lane] + rtol[lane] * x0[lane].abs().max(x1[lane].abs());
+                let r = e[lane] / sk;
+                s[lane] += r * r;
+            }
+        }
+        return nan_max(nan_max(0.0, (s[0] / m).sqrt()), (s[1] / m).sqrt());
+    }
     let mut worst = 0.0;
     for j in 0..groups {
         let mut s = 0.0;

@@ -116,6 +116,29 @@ fn t_eval_by_dense_output_does_not_shorten_steps() {
         let both = solve(&mut FnSystem::new(2, f), 0.0, 10.0, &[1.0, 0.0], &o).unwrap();
         assert_eq!(both.len(), free.len() + 1, "{m:?}: merged output");
         assert!(both.t.windows(2).all(|w| w[0] < w[1]));
+
+        // Sparse output times: the explicit methods build dense output only for the steps that
+        // hold one (DOP853 saves its three extra stages on the others). Same steps, and the
+        // samples equal the ones from the dense run bit for bit.
+        let sparse = base.clone().t_eval(vec![2.05, 7.5]);
+        let few = solve(&mut FnSystem::new(2, f), 0.0, 10.0, &[1.0, 0.0], &sparse).unwrap();
+        assert_eq!(few.stats.naccept, sol.stats.naccept, "{m:?}");
+        let all = base.clone().t_eval(vec![0.1, 2.05, 3.0, 7.5]);
+        let more = solve(&mut FnSystem::new(2, f), 0.0, 10.0, &[1.0, 0.0], &all).unwrap();
+        assert_eq!(few.state(0), more.state(1), "{m:?}: t = 2.05");
+        assert_eq!(few.state(1), more.state(3), "{m:?}: t = 7.5");
+        if m == Method::Dop853 {
+            // two accepted steps hold a sparse sample, nearly all (the first ones, shorter than
+            // the 0.1 spacing, excepted) hold a dense one: 3 extra stages saved per step on at
+            // least half of the steps
+            let steps = sol.stats.naccept;
+            assert!(
+                few.stats.nfev + 3 * (steps / 2) <= sol.stats.nfev,
+                "{m:?}: {} vs {} right-hand sides, {steps} steps",
+                few.stats.nfev,
+                sol.stats.nfev
+            );
+        }
     }
 }
 
