@@ -37,8 +37,11 @@
 //!
 //! The model is compiled once and shared by reference across the rayon threads; each worker keeps
 //! one `sinew::Simulator` (kernel evaluators and integrator workspace, reset between runs, so no
-//! state leaks from one run to the next and rows stay bit-identical for any thread count). Outputs
-//! are evaluated only when a metric reads one. Ctrl-C stops starting runs, lets the running ones
+//! state leaks from one run to the next and rows stay bit-identical for any thread count) and one
+//! trajectory it runs into (`Simulator::simulate_into`), so a run allocates nothing but its row.
+//! Outputs are evaluated only when a metric reads one, and then only those the metrics read, by a
+//! kernel cut down to them (`CompiledModel::select_outputs`, compiled with the model, before the
+//! clock starts); a spec that keeps trajectories evaluates all of them. Ctrl-C stops starting runs, lets the running ones
 //! finish, writes the finished rows and exits with an `interrupted` error (run `merge --expect` on
 //! the pieces to find the missing runs).
 //! For a constrained model each run's initial state is made consistent with its parameters by
