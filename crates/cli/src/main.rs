@@ -445,16 +445,18 @@ fn cmd_bench(
         Some(p) => {
             let sc = load_scenario(p)?;
             sc.validate(&model, "scenario")?;
-            // A warm, reused workspace (as in a sweep); the median of 21 runs, with the outputs
-            // at every sample and without.
+            // A warm, reused workspace and trajectory (as in a sweep: no allocation per run); the
+            // median of 21 runs, with the outputs at every sample and without.
             let median = |outputs: bool| -> Result<(f64, usize), Fail> {
                 let mut sim = sinew::Simulator::new(&compiled).with_outputs(outputs);
+                let mut traj = sinew::Trajectory::default();
                 let mut runs: Vec<f64> = Vec::new();
                 let mut nfev = 0;
                 for _ in 0..21 {
                     let s = Instant::now();
-                    nfev = sim.simulate(&sc, opts)?.stats.nfev;
+                    sim.simulate_into(&sc, opts, &mut traj)?;
                     runs.push(s.elapsed().as_secs_f64());
+                    nfev = traj.stats.nfev;
                 }
                 runs.sort_by(f64::total_cmp);
                 Ok((runs[runs.len() / 2], nfev))
