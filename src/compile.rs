@@ -410,6 +410,31 @@ impl CompiledModel {
         Ok(x)
     }
 
+    /// The parameters (indices) the constraint kernels read, sorted: [`Self::consistent_state`]
+    /// depends on `p` only through these, so runs that differ elsewhere (a sweep over stiffness
+    /// or excitation) share one consistent initial state. Empty without constraints.
+    pub fn constraint_parameters(&self) -> Vec<usize> {
+        let mut read = Vec::new();
+        for level in self.constraints.iter().flatten() {
+            let ir = level.kernel.ir();
+            let Some(p) = ir.input_index("p") else {
+                continue;
+            };
+            for f in [ir.prelude(), ir.main()] {
+                for inst in f.insts() {
+                    if let sinew_jit::Inst::Load { array, index } = *inst
+                        && array as usize == p
+                    {
+                        read.push(index as usize);
+                    }
+                }
+            }
+        }
+        read.sort_unstable();
+        read.dedup();
+        read
+    }
+
     /// The rhs kernel compiled with its two-lane (`f64x2`) variant, for paired simulation
     /// ([`crate::PairSimulator`]); compiled once, on first call, from any thread.
     pub fn rhs_x2(&self) -> Result<&Kernel, Error> {

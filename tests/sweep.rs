@@ -280,6 +280,29 @@ fn bad_names_are_named_before_running() {
 fn tutorial_geometry_sweeps_solve_the_constraints_per_run() {
     let (model, _) = sinew::tutorial::arm_lever().expect("derives");
     let compiled = CompiledModel::build(&model, BuildOptions { jacobian: false }).expect("builds");
+    // The constraints read the geometry, not the lever's spring: a sweep over `lC` solves them
+    // per run, one over `k` reuses a worker's last solution (the sweep caches by these values).
+    let read: Vec<&str> = compiled
+        .constraint_parameters()
+        .iter()
+        .map(|&i| compiled.parameter_names[i].as_str())
+        .collect();
+    assert!(read.contains(&"lC") && !read.contains(&"k"), "{read:?}");
+    let k_sweep = spec(json!({
+        "parameters": [{"name": "k", "low": 1, "high": 10, "points": 3}],
+        "design": {"kind": "grid"},
+        "t_span": [0, 0.2], "n_samples": 21,
+        "metrics": ["final:q1"]
+    }));
+    let k_plan = Plan::new(&k_sweep, &compiled).unwrap();
+    let one = core::to_csv(&k_plan, &sweep(&model, &compiled, &k_plan, &[0, 1, 2], 1));
+    let each: Vec<String> = (0..3)
+        .map(|i| core::to_csv(&k_plan, &sweep(&model, &compiled, &k_plan, &[i], 1)))
+        .collect();
+    // run by run (nothing cached) the rows are those of the sweep that reused the solve
+    let rows_of = |csv: &str| csv.lines().skip(1).map(str::to_owned).collect::<Vec<_>>();
+    let joined: Vec<String> = each.iter().flat_map(|c| rows_of(c)).collect();
+    assert_eq!(rows_of(&one), joined);
     // lC = 0.01 m: the hand cannot reach the lever, so the constraint solve fails for that run.
     let s = spec(json!({
         "parameters": [{"name": "lC", "low": 0.01, "high": 0.35, "points": 3}],

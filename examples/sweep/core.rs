@@ -870,9 +870,11 @@ pub fn run_sweep_until(
             None => sim.with_outputs(needs_outputs),
         }
     };
+    let constraint_parameters = compiled.constraint_parameters();
     let ready = Ready {
         compiled,
         constrained,
+        constraint_parameters: &constraint_parameters,
     };
     let rows: Vec<Option<Row>> = if plan.lanes == 2 {
         // Make the two-lane kernel before the workers need it, so a compile error is reported once.
@@ -892,21 +894,24 @@ pub fn run_sweep_until(
                         (
                             pair_simulator(),
                             [Trajectory::default(), Trajectory::default()],
+                            InitCache::default(),
                         )
                     },
-                    |(sim, [ta, tb]), (is, scs)| {
+                    |(sim, [ta, tb], cache), (is, scs)| {
                         if stop.load(Ordering::Relaxed) {
                             return [None, None];
                         }
-                        let mut alone = |i: usize, sc: &Scenario, out: &mut Trajectory| {
+                        let mut alone = |i: usize, sc: &Scenario, cache: &mut InitCache| {
                             let r = ready
-                                .prepare(sc)
-                                .map(|sc| sim.simulate_one_into(&sc, &opts, out));
+                                .prepare(sc, cache)
+                                .map(|sc| sim.simulate_one_into(&sc, &opts, ta));
                             tick();
-                            Some(finish(plan, metrics, i, r.map(|r| r.map(|()| &*out))))
+                            Some(finish(plan, metrics, i, r.map(|r| r.map(|()| &*ta))))
                         };
-                        match (is, scs) {
-                            (&[i, j], [a, b]) => match (ready.prepare(a), ready.prepare(b)) {
+                        let ready_a = ready.prepare(scs[0], cache);
+                        let ready_b = scs.get(1).map(|b| ready.prepare(b, cache));
+                        match (is, ready_a, ready_b) {
+                            (&[i, j], ready_a, Some(ready_b)) => match (ready_a, ready_b) {
                                 (Ok(a), Ok(b)) => {
                                     let [ra, rb] = sim.simulate_into([&a, &b], &opts, [ta, tb]);
                                     tick();
@@ -916,9 +921,9 @@ pub fn run_sweep_until(
                                         Some(finish(plan, metrics, j, Ok(rb.map(|()| &*tb)))),
                                     ]
                                 }
-                                _ => [alone(i, scs[0], ta), alone(j, scs[1], ta)],
+                                _ => [alone(i, scs[0], cache), alone(j, scs[1], cache)],
                             },
-                            _ => [alone(is[0], scs[0], ta), None],
+                            _ => [alone(is[0], scs[0], cache), None],
                         }
                     },
                 )
@@ -935,13 +940,13 @@ pub fn run_sweep_until(
             runs.par_iter()
                 .zip(scenarios.par_iter())
                 .map_init(
-                    || (simulator(), Trajectory::default()),
-                    |(sim, out), (&i, sc)| {
+                    || (simulator(), Trajectory::default(), InitCache::default()),
+                    |(sim, out, cache), (&i, sc)| {
                         if stop.load(Ordering::Relaxed) {
                             return None;
                         }
                         let result = ready
-                            .prepare(sc)
+                            .prepare(sc, cache)
                             .map(|sc| sim.simulate_into(&sc, &opts, out));
                         tick();
                         Some(finish(plan, metrics, i, result.map(|r| r.map(|()| &*out))))
@@ -1001,37 +1006,55 @@ struct Ready<'m> {
     compiled: &'m CompiledModel,
     /// Each run's initial state is made consistent with the constraints first.
     constrained: bool,
+    /// The parameters the constraints read (`CompiledModel::constraint_parameters`).
+    constraint_parameters: &'m [usize],
+}
+
+/// A worker's last consistent initial state and the constraint parameters it was solved at:
+/// the next run with the same values reuses it (the solve depends on nothing else), so a sweep
+/// over parameters the constraints do not read solves them once per thread.
+#[derive(Default)]
+struct InitCache {
+    key: Vec<f64>,
+    x0: Option<Vec<f64>>,
 }
 
 impl Ready<'_> {
-    fn prepare<'s>(&self, sc: &'s Scenario) -> Result<Cow<'s, Scenario>, String> {
-        prepare(self.compiled, self.constrained, sc)
+    /// A run made ready: its scenario with a consistent initial state (constrained models) and
+    /// a checked schedule, or why it cannot start.
+    fn prepare<'s>(
+        &self,
+        sc: &'s Scenario,
+        cache: &mut InitCache,
+    ) -> Result<Cow<'s, Scenario>, String> {
+        let compiled = self.compiled;
+        let mut sc = Cow::Borrowed(sc);
+        if self.constrained {
+            let p = sc
+                .parameter_values
+                .as_deref()
+                .unwrap_or(&compiled.parameter_values);
+            let key = self.constraint_parameters.iter().map(|&k| p[k]);
+            let x0 = match &cache.x0 {
+                Some(x0) if cache.key.iter().copied().eq(key.clone()) => x0.clone(),
+                _ => {
+                    let x0 = compiled
+                        .consistent_state(&compiled.initial_state, p, InitOptions::default())
+                        .map_err(|e| format!("initial state: {e}"))?;
+                    cache.key.clear();
+                    cache.key.extend(key);
+                    cache.x0 = Some(x0.clone());
+                    x0
+                }
+            };
+            sc.to_mut().initial_state = Some(x0);
+        }
+        if let Some(s) = &sc.input_schedule {
+            s.validate(compiled.n_inputs(), "input_schedule")
+                .map_err(|e| Error::from(e).to_string())?;
+        }
+        Ok(sc)
     }
-}
-
-/// A run made ready: its scenario with a consistent initial state (constrained models) and a
-/// checked schedule, or why it cannot start.
-fn prepare<'s>(
-    compiled: &CompiledModel,
-    constrained: bool,
-    sc: &'s Scenario,
-) -> Result<Cow<'s, Scenario>, String> {
-    let mut sc = Cow::Borrowed(sc);
-    if constrained {
-        let p = sc
-            .parameter_values
-            .as_deref()
-            .unwrap_or(&compiled.parameter_values);
-        let x0 = compiled
-            .consistent_state(&compiled.initial_state, p, InitOptions::default())
-            .map_err(|e| format!("initial state: {e}"))?;
-        sc.to_mut().initial_state = Some(x0);
-    }
-    if let Some(s) = &sc.input_schedule {
-        s.validate(compiled.n_inputs(), "input_schedule")
-            .map_err(|e| Error::from(e).to_string())?;
-    }
-    Ok(sc)
 }
 
 /// The row of run `i` from its outcome: not started (`Err(message)`), or simulated (the
