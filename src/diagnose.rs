@@ -318,7 +318,7 @@ impl System for Recorder<'_> {
 /// the same steps as the failed one.
 ///
 /// # Errors
-/// The scenario's own errors, as [`simulate`](crate::simulate) reports them.
+/// The scenario's own errors, as [`simulate`](crate::simulate()) reports them.
 pub fn locate_nonfinite(
     model: &CompiledModel,
     scenario: &Scenario,

@@ -17,8 +17,9 @@
 //! solve unrolled inside it, branch-free in the pivot order partial pivoting chose at the initial
 //! state (static pivoting; see [`RhsChecks`] for the threshold test and how an order gone bad or a
 //! near-singular `M` falls back to the numeric solver, which names the row). For many runs of one model, keep a [`Simulator`] per thread
-//! (workspaces allocated once), or a [`PairSimulator`] to integrate runs two at a time on the
-//! two-lane `f64x2` kernel; [`CompiledModel::consistent_state`] makes initial states consistent with
+//! (workspaces allocated once; [`Simulator::simulate_into`] a reused [`Trajectory`] allocates
+//! nothing per run), or a [`PairSimulator`] to integrate runs two at a time on the
+//! two-lane `f64x2` kernel, and an [`OutputSelection`] to evaluate only the outputs you read; [`CompiledModel::consistent_state`] makes initial states consistent with
 //! the constraints on compiled kernels, from any thread. `examples/sweep.rs` builds parameter sweeps
 //! on these.
 #![forbid(unsafe_code)]
