@@ -312,7 +312,7 @@ impl System for Recorder<'_> {
     }
 }
 
-/// Repeats the integration of `scenario` (defaults as in [`simulate`](crate::simulate)) with a
+/// Repeats the integration of `scenario` (defaults as in [`simulate`](crate::simulate())) with a
 /// recorder around the right-hand side and returns the first point where it was not finite, or
 /// `None` if the run never met one. The integrator is deterministic, so the repeated run takes
 /// the same steps as the failed one.
