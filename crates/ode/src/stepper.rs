@@ -52,7 +52,7 @@ impl Ctx<'_> {
     ) -> Result<(), Error> {
         self.stats.nfev += 1;
         sys.rhs(t, x, dx);
-        match dx.iter().position(|v| !v.is_finite()) {
+        match first_nonfinite(dx) {
             Some(component) => Err(Error::NonFiniteDerivative { component, t }),
             None => Ok(()),
         }
@@ -68,6 +68,25 @@ impl Ctx<'_> {
             });
         }
         Ok(())
+    }
+}
+
+/// The first component of `v` that is NaN or infinite. The common all-finite case is one
+/// branch-free pass that vectorizes: `x − x` is `+0` for every finite `x` and NaN otherwise, so
+/// two running sums of it (one per lane of a 128-bit register) stay zero exactly when all are
+/// finite; only then a NaN is searched for.
+pub(crate) fn first_nonfinite(v: &[f64]) -> Option<usize> {
+    let mut acc = [0.0_f64; 2];
+    let (pairs, rest) = v.as_chunks::<2>();
+    for p in pairs {
+        acc[0] += p[0] - p[0];
+        acc[1] += p[1] - p[1];
+    }
+    let tail = rest.iter().fold(0.0, |a, &x| a + (x - x));
+    if acc[0] + acc[1] + tail == 0.0 {
+        None
+    } else {
+        v.iter().position(|x| !x.is_finite())
     }
 }
 
@@ -273,4 +292,30 @@ pub(crate) trait Stepper {
     fn t_old(&self) -> f64;
     /// Dense output of the last accepted step at `t` in `[t_old, t]`.
     fn interpolate(&self, t: f64, out: &mut [f64]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_nonfinite;
+
+    /// The first NaN or infinity at every position of odd and even lengths, next to the finite
+    /// extremes (largest, subnormal, signed zeros) that must not be flagged.
+    #[test]
+    fn first_nonfinite_finds_the_first_bad_component() {
+        let finite = [f64::MAX, -f64::MAX, 5e-324, -0.0, 0.0, 1.5, -2.0];
+        for n in 0..=7 {
+            let v: Vec<f64> = finite[..n].to_vec();
+            assert_eq!(first_nonfinite(&v), None, "{v:?}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for i in 0..n {
+                    let mut w = v.clone();
+                    w[i] = bad;
+                    if i + 1 < n {
+                        w[n - 1] = f64::NAN;
+                    }
+                    assert_eq!(first_nonfinite(&w), Some(i), "{w:?}");
+                }
+            }
+        }
+    }
 }
