@@ -72,17 +72,17 @@ impl Ctx<'_> {
 }
 
 /// The first component of `v` that is NaN or infinite. The common all-finite case is one
-/// branch-free pass that vectorizes: `x − x` is `+0` for every finite `x` and NaN otherwise, so
+/// branch-free pass that vectorizes: `0·x` is a zero for every finite `x` and NaN otherwise, so
 /// two running sums of it (one per lane of a 128-bit register) stay zero exactly when all are
-/// finite; only then a NaN is searched for.
+/// finite; only otherwise is the offending component searched for.
 pub(crate) fn first_nonfinite(v: &[f64]) -> Option<usize> {
     let mut acc = [0.0_f64; 2];
     let (pairs, rest) = v.as_chunks::<2>();
     for p in pairs {
-        acc[0] += p[0] - p[0];
-        acc[1] += p[1] - p[1];
+        acc[0] += 0.0 * p[0];
+        acc[1] += 0.0 * p[1];
     }
-    let tail = rest.iter().fold(0.0, |a, &x| a + (x - x));
+    let tail = rest.iter().fold(0.0, |a, &x| a + 0.0 * x);
     if acc[0] + acc[1] + tail == 0.0 {
         None
     } else {
