@@ -145,9 +145,13 @@ impl<'a> PairSimulator<'a> {
         })
     }
 
-    /// Whether trajectories carry the named outputs (default true).
+    /// Whether trajectories carry the named outputs (default true: all of them, undoing an
+    /// earlier [`PairSimulator::with_output_selection`]).
     pub fn with_outputs(mut self, on: bool) -> PairSimulator<'a> {
         self.with_outputs = on;
+        if self.selection.take().is_some() {
+            self.outputs = None;
+        }
         self.single = Simulator::new(self.model).with_outputs(on);
         self
     }

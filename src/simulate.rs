@@ -353,9 +353,14 @@ impl<'a> Simulator<'a> {
         }
     }
 
-    /// Whether trajectories carry the named outputs (default true). Sweeps whose metrics read only
-    /// states skip them: one outputs-kernel call per sample saved.
+    /// Whether trajectories carry the named outputs (default true: all of them, undoing an
+    /// earlier [`Simulator::with_output_selection`]). Sweeps whose metrics read only states skip
+    /// them: one outputs-kernel call per sample saved.
     pub fn with_outputs(mut self, on: bool) -> Simulator<'a> {
+        if !std::ptr::eq(self.output_names, &self.model.output_names[..]) {
+            self.outputs = self.model.outputs.evaluator();
+            self.output_names = &self.model.output_names;
+        }
         self.with_outputs = on;
         self
     }

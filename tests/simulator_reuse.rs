@@ -67,6 +67,19 @@ fn output_selections_match_the_full_outputs() {
         .with_output_selection(&selection)
         .simulate([pulse, pulse], &opts);
     let two = two.expect("paired");
+    // `with_outputs(true)` afterwards returns to all the outputs, on one lane and on two
+    let all = Simulator::new(&compiled)
+        .with_output_selection(&selection)
+        .with_outputs(true)
+        .simulate(pulse, &opts)
+        .expect("all outputs");
+    assert_eq!(all.outputs, full.outputs);
+    let [all2, _] = PairSimulator::new(&compiled)
+        .expect("two-lane kernel")
+        .with_output_selection(&selection)
+        .with_outputs(true)
+        .simulate([pulse, pulse], &opts);
+    assert_eq!(all2.expect("paired").outputs.len(), full.outputs.len());
     for traj in [&one, &two] {
         assert_eq!(traj.x, full.x);
         let got: Vec<&str> = traj.outputs.iter().map(|(n, _)| n.as_str()).collect();
