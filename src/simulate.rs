@@ -277,7 +277,7 @@ pub(crate) fn zero_schedule(model: &CompiledModel) -> InputSchedule {
 
 /// Sets the per-run fields of the integrator options `o` (kept by a simulator and reused, so
 /// its `t_eval` and `tstops` buffers are too): method, tolerances, step limit, the breaks of
-/// `schedule` inside `(t0, t1)` as stop times, and the samples.
+/// every schedule in `schedules` inside `(t0, t1)` as stop times, and the samples.
 pub(crate) fn set_run_options(
     o: &mut Options,
     opts: &SimOptions,
