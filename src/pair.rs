@@ -20,8 +20,8 @@ use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
 use crate::selection::OutputSelection;
 use crate::simulate::{
-    ModelSystem, Resolved, SimOptions, Simulator, reset_columns, resolve, set_rows,
-    set_run_options, zero_schedule,
+    ModelSystem, Resolved, SimOptions, Simulator, refill, reset_columns, resolve, set_run_options,
+    zero_schedule,
 };
 use crate::trajectory::Trajectory;
 
@@ -279,15 +279,10 @@ fn fill_pair(
 ) {
     let [a, b] = out;
     for (lane, o) in [&mut *a, &mut *b].into_iter().enumerate() {
-        o.state_names.clone_from(&model.state_names);
-        o.t.clone_from(&sol.t);
         let rows = sol
             .states()
             .map(|s| s.as_chunks::<2>().0.iter().map(move |v| v[lane]));
-        set_rows(&mut o.x, rows);
-        o.stats = sol.stats;
-        o.failure = None;
-        o.timing = Default::default();
+        refill(o, model, sol, rows);
     }
     match outputs {
         Some(ev) => {

@@ -431,14 +431,8 @@ impl<'a> Simulator<'a> {
             }
         };
         let sol = &self.solution;
-        out.state_names.clone_from(&model.state_names);
-        out.t.clone_from(&sol.t);
-        set_rows(&mut out.x, sol.states().map(|s| s.iter().copied()));
-        out.stats = sol.stats;
-        out.timing = Timing {
-            integrate_s,
-            ..Timing::default()
-        };
+        refill(out, model, sol, sol.states().map(|s| s.iter().copied()));
+        out.timing.integrate_s = integrate_s;
         if self.with_outputs {
             eval_outputs(
                 self.output_names,
@@ -452,7 +446,6 @@ impl<'a> Simulator<'a> {
         } else {
             out.outputs.clear();
         }
-        out.failure = None;
         match failure {
             None => Ok(()),
             Some(message) => {
@@ -464,8 +457,25 @@ impl<'a> Simulator<'a> {
     }
 }
 
+/// Refills `out` (buffers reused) with the state names, the sample times and work counters of
+/// `sol` and the state rows `rows` (a solution's own, or one lane of a pair's); no failure, zero
+/// timings, the outputs left as they are.
+pub(crate) fn refill<R: Iterator<Item = f64>>(
+    out: &mut Trajectory,
+    model: &CompiledModel,
+    sol: &Solution,
+    rows: impl ExactSizeIterator<Item = R>,
+) {
+    out.state_names.clone_from(&model.state_names);
+    out.t.clone_from(&sol.t);
+    set_rows(&mut out.x, rows);
+    out.stats = sol.stats;
+    out.failure = None;
+    out.timing = Timing::default();
+}
+
 /// Copies `rows` into the rows of `x`, reusing the rows already there.
-pub(crate) fn set_rows<R: Iterator<Item = f64>>(
+fn set_rows<R: Iterator<Item = f64>>(
     x: &mut Vec<Vec<f64>>,
     rows: impl ExactSizeIterator<Item = R>,
 ) {
