@@ -331,8 +331,8 @@ pub struct Simulator<'a> {
     solution: Solution,
     zero_inputs: InputSchedule,
     outputs: Evaluator,
-    /// The names of what `outputs` computes: all the model's outputs, or a selection's.
-    output_names: &'a [String],
+    /// The outputs `outputs` computes: `None` for all the model's.
+    selection: Option<&'a OutputSelection>,
     with_outputs: bool,
 }
 
@@ -348,7 +348,7 @@ impl<'a> Simulator<'a> {
             solution: Solution::new(model.n_states()),
             zero_inputs,
             outputs: model.outputs.evaluator(),
-            output_names: &model.output_names,
+            selection: None,
             with_outputs: true,
         }
     }
@@ -357,9 +357,8 @@ impl<'a> Simulator<'a> {
     /// earlier [`Simulator::with_output_selection`]). Sweeps whose metrics read only states skip
     /// them: one outputs-kernel call per sample saved.
     pub fn with_outputs(mut self, on: bool) -> Simulator<'a> {
-        if !std::ptr::eq(self.output_names, &self.model.output_names[..]) {
+        if self.selection.take().is_some() {
             self.outputs = self.model.outputs.evaluator();
-            self.output_names = &self.model.output_names;
         }
         self.with_outputs = on;
         self
@@ -369,7 +368,7 @@ impl<'a> Simulator<'a> {
     /// [`CompiledModel::select_outputs`] for this model), evaluated by its smaller kernel.
     pub fn with_output_selection(mut self, selection: &'a OutputSelection) -> Simulator<'a> {
         self.outputs = selection.kernel().evaluator();
-        self.output_names = selection.names();
+        self.selection = Some(selection);
         self.with_outputs = true;
         self
     }
@@ -434,8 +433,11 @@ impl<'a> Simulator<'a> {
         refill(out, model, sol, sol.states().map(|s| s.iter().copied()));
         out.timing.integrate_s = integrate_s;
         if self.with_outputs {
+            let names = self
+                .selection
+                .map_or(&model.output_names[..], OutputSelection::names);
             eval_outputs(
-                self.output_names,
+                names,
                 &mut self.outputs,
                 rs.p,
                 rs.schedule,
