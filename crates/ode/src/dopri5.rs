@@ -1,6 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5) with its 4th-order dense output.
 
-use crate::rk54::{Pair54, Rk54Stepper};
+use crate::rk54::{LastStep, Pair54, Rk54Stepper};
 
 const C2: f64 = 0.2;
 const C3: f64 = 0.3;
@@ -85,7 +85,7 @@ impl Pair54 for Dopri5Pair {
         }
     }
 
-    fn interpolate(s: f64, d: &[Vec<f64>; 5], out: &mut [f64]) {
+    fn interpolate(s: f64, _step: &LastStep<'_>, d: &[Vec<f64>; 5], out: &mut [f64]) {
         let s1 = 1.0 - s;
         let [r0, r1, r2, r3, r4] = d;
         for i in 0..out.len() {

@@ -21,12 +21,24 @@ pub(crate) trait Pair54 {
     const E: [f64; 7];
 
     /// Fill the five dense-output vectors `d` of an accepted step of size
-    /// `h` from `x` to `x_new` with stages `k`.
+    /// `h` from `x` to `x_new` with stages `k` (a pair that interpolates from
+    /// the stages directly leaves this empty).
     fn dense(h: f64, x: &[f64], x_new: &[f64], k: &[Vec<f64>; 7], d: &mut [Vec<f64>; 5]);
 
     /// The dense output at `s = (t - t_old) / h` from the vectors of
-    /// [`Pair54::dense`].
-    fn interpolate(s: f64, d: &[Vec<f64>; 5], out: &mut [f64]);
+    /// [`Pair54::dense`] or from the last accepted step itself.
+    fn interpolate(s: f64, step: &LastStep<'_>, d: &[Vec<f64>; 5], out: &mut [f64]);
+}
+
+/// The last accepted step, as its dense output may read it: size, start and
+/// stages `k_1 … k_7` in stage order.
+pub(crate) struct LastStep<'a> {
+    /// Step size.
+    pub(crate) h: f64,
+    /// The state the step started from.
+    pub(crate) x_old: &'a [f64],
+    /// The seven stages.
+    pub(crate) k: [&'a [f64]; 7],
 }
 
 /// A [`Pair54`] integration under [`Erk`]'s step control.
@@ -41,6 +53,8 @@ pub(crate) struct Rk54<T> {
     k: [Vec<f64>; 7],
     err: Vec<f64>,
     d: [Vec<f64>; 5],
+    /// Size of the last accepted step (read by the dense output).
+    h_last: f64,
     pair: std::marker::PhantomData<T>,
 }
 
@@ -54,6 +68,7 @@ impl<T: Pair54> Rk54<T> {
             k: std::array::from_fn(|_| v()),
             err: v(),
             d: std::array::from_fn(|_| v()),
+            h_last: 0.0,
             pair: std::marker::PhantomData,
         }
     }
@@ -187,6 +202,7 @@ impl<T: Pair54> ErkMethod for Rk54<T> {
         if ctx.dense_needed(t_new) {
             T::dense(h, &self.x, &self.x_new, &self.k, &mut self.d);
         }
+        self.h_last = h;
         self.k.swap(0, 6);
         std::mem::swap(&mut self.x, &mut self.x_new);
         Ok(())
@@ -197,6 +213,14 @@ impl<T: Pair54> ErkMethod for Rk54<T> {
     }
 
     fn interpolate(&self, s: f64, out: &mut [f64]) {
-        T::interpolate(s, &self.d, out);
+        // After `accept`: `x_new` holds the step's start, `k[6]` its first stage and `k[0]`
+        // its last (the next step's first); stages 2..6 stay until the next attempt.
+        let k = &self.k;
+        let step = LastStep {
+            h: self.h_last,
+            x_old: &self.x_new,
+            k: [&k[6], &k[1], &k[2], &k[3], &k[4], &k[5], &k[0]],
+        };
+        T::interpolate(s, &step, &self.d, out);
     }
 }

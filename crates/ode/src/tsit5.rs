@@ -11,7 +11,7 @@
 //! DOPRI5's (Hairer's `hinit` and PI controller, β = 0.04). The tableau's
 //! order conditions are checked in this module's tests.
 
-use crate::rk54::{Pair54, Rk54Stepper};
+use crate::rk54::{LastStep, Pair54, Rk54Stepper};
 
 // Nodes `c`, stage weights `a` (row 7 = the 5th-order weights `b`, FSAL),
 // the error weights `e = b - b̂` and the dense-output weights
@@ -92,11 +92,28 @@ impl Pair54 for Tsit5Pair {
     ];
     const E: [f64; 7] = [E1, E2, E3, E4, E5, E6, E7];
 
-    /// `x(t_old + θh) = x_old + θ(d1 + θ(d2 + θ(d3 + θ d4)))` with
-    /// `d = [x_old, d1, d2, d3, d4]`, `d_j = h Σ_i R_ij k_i`.
-    fn dense(h: f64, x: &[f64], _x_new: &[f64], k: &[Vec<f64>; 7], d: &mut [Vec<f64>; 5]) {
-        let n = x.len();
-        let [k1, k2, k3, k4, k5, k6, k7] = k;
+    /// Nothing to prepare: the dense output reads the step's stages directly.
+    fn dense(_h: f64, _x: &[f64], _x_new: &[f64], _k: &[Vec<f64>; 7], _d: &mut [Vec<f64>; 5]) {}
+
+    /// `x(t_old + θh) = x_old + h Σ_i b_i(θ) k_i` with `b_i(θ) = θ(R_i1 + θ(R_i2 + θ(R_i3 +
+    /// θ R_i4)))`: seven weights per sample and seven terms per component. Building the
+    /// polynomial's coefficients at every step instead (`4 × 7` terms per component) costs more
+    /// than it saves at the few samples a step usually holds.
+    fn interpolate(s: f64, step: &LastStep<'_>, _d: &[Vec<f64>; 5], out: &mut [f64]) {
+        let horner =
+            |r1: f64, r2: f64, r3: f64, r4: f64| step.h * s * (r1 + s * (r2 + s * (r3 + s * r4)));
+        let w = [
+            horner(R11, R12, R13, R14),
+            horner(0.0, R22, R23, R24),
+            horner(0.0, R32, R33, R34),
+            horner(0.0, R42, R43, R44),
+            horner(0.0, R52, R53, R54),
+            horner(0.0, R62, R63, R64),
+            horner(0.0, R72, R73, R74),
+        ];
+        let n = out.len();
+        let x = &step.x_old[..n];
+        let [k1, k2, k3, k4, k5, k6, k7] = step.k;
         let (k1, k2, k3, k4, k5, k6, k7) = (
             &k1[..n],
             &k2[..n],
@@ -106,48 +123,15 @@ impl Pair54 for Tsit5Pair {
             &k6[..n],
             &k7[..n],
         );
-        let [d0, d1, d2, d3, d4] = d;
-        let (d0, d1, d2, d3, d4) = (
-            &mut d0[..n],
-            &mut d1[..n],
-            &mut d2[..n],
-            &mut d3[..n],
-            &mut d4[..n],
-        );
         for i in 0..n {
-            d0[i] = x[i];
-            d1[i] = h * R11 * k1[i];
-            d2[i] = h
-                * (R12 * k1[i]
-                    + R22 * k2[i]
-                    + R32 * k3[i]
-                    + R42 * k4[i]
-                    + R52 * k5[i]
-                    + R62 * k6[i]
-                    + R72 * k7[i]);
-            d3[i] = h
-                * (R13 * k1[i]
-                    + R23 * k2[i]
-                    + R33 * k3[i]
-                    + R43 * k4[i]
-                    + R53 * k5[i]
-                    + R63 * k6[i]
-                    + R73 * k7[i]);
-            d4[i] = h
-                * (R14 * k1[i]
-                    + R24 * k2[i]
-                    + R34 * k3[i]
-                    + R44 * k4[i]
-                    + R54 * k5[i]
-                    + R64 * k6[i]
-                    + R74 * k7[i]);
-        }
-    }
-
-    fn interpolate(s: f64, d: &[Vec<f64>; 5], out: &mut [f64]) {
-        let [d0, d1, d2, d3, d4] = d;
-        for i in 0..out.len() {
-            out[i] = d0[i] + s * (d1[i] + s * (d2[i] + s * (d3[i] + s * d4[i])));
+            out[i] = x[i]
+                + (w[0] * k1[i]
+                    + w[1] * k2[i]
+                    + w[2] * k3[i]
+                    + w[3] * k4[i]
+                    + w[4] * k5[i]
+                    + w[5] * k6[i]
+                    + w[6] * k7[i]);
         }
     }
 }
