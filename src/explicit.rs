@@ -18,8 +18,9 @@
 //! `|a_rk| > |a_kk|`, a tournament that picks the first largest entry as the numeric solver does.
 //!
 //! Either way the kernel also returns the magnitudes of every pivot that is not a constant, and
-//! the largest magnitude in the dense block, so the caller can apply the numeric solver's
-//! singularity test (`|pivot| ≤ b·ε·max|M_block|`) and fall back to it for the error report.
+//! the sum of the magnitudes in the dense block `s = Σ|M_block|`, so the caller can apply the
+//! singularity test `|pivot| ≤ b·ε·s` and fall back to the numeric solver (whose test, with
+//! `max|M_block| ≤ s`, is never stricter) for the error report.
 
 use sinew_sym::{Arena, Cmp, Expr, Func, Node};
 
@@ -36,7 +37,8 @@ pub(crate) struct ExplicitRhs {
     /// With static pivoting: `max |candidate|` below the pivot of each step but the last, for the
     /// threshold test (empty with in-kernel pivoting).
     pub block_candidates: Vec<Expr>,
-    /// `max |M_block|`, the scale of the singularity test (absent without a dense block).
+    /// `Σ |M_block|`, the scale of the singularity test (absent without a dense block): at least
+    /// the numeric solver's `max |M_block|`, at most `b²` times it.
     pub block_scale: Option<Expr>,
 }
 
@@ -143,12 +145,17 @@ pub(crate) fn explicit_rhs(
             row
         })
         .collect();
-    let scale = rows
-        .iter()
-        .flat_map(|r| r[..b].iter())
-        .map(|&e| a.func(Func::Abs, e))
-        .reduce(|m, e| a.max(m, e))
-        .expect("a nonempty block");
+    // Σ|M_block| rather than max|M_block|: a sum of magnitudes is one add per entry where the
+    // IEEE maximum is a compare-and-branch sequence (the tutorial's rhs kernel: 1530 → 1496
+    // instructions per scalar evaluation, 2564 → 2502 per two-lane one, callgrind), it carries a
+    // NaN or ∞ of any entry (Rust's `f64::max` in the numeric solver drops NaN), and it bounds
+    // the maximum from above, so the kernel's singularity threshold is never looser than the
+    // numeric solver's.
+    let scale = a.sum(
+        rows.iter()
+            .flat_map(|r| r[..b].iter())
+            .map(|&e| a.func(Func::Abs, e)),
+    );
     if let Some(order) = order {
         let mut taken: Vec<Option<Vec<Expr>>> = rows.into_iter().map(Some).collect();
         rows = order
