@@ -65,8 +65,8 @@ pub struct CompiledModel {
 
 /// Layout of the rhs kernel's second output (present when `len() > 0`): the magnitudes of the
 /// `direct` non-constant pivots of the substitution rows (must be nonzero), then the `block` pivots
-/// of the dense elimination, then the block's largest magnitude `s` (a block pivot must exceed
-/// `b·ε·s`, the numeric solver's test). A third output, one value, is the kernel's own verdict
+/// of the dense elimination, then the sum of the block's magnitudes `s = Σ|M_block|` (a block pivot
+/// must exceed `b·ε·s`, never looser than the numeric solver's `b·ε·max|M_block|`). A third output, one value, is the kernel's own verdict
 /// on them: `1` exactly when [`RhsChecks::pass`] holds, `0` otherwise; the simulators read only
 /// that value per right-hand side.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
