@@ -2,9 +2,7 @@
 
 /// Hairer's PI (Lund-stabilised) controller of DOPRI5/DOP853:
 /// `fac = err^(1/q - 0.75β or 0.2β) / facold^β`, limited to `[1/fac2, 1/fac1]`
-/// after dividing by the safety factor. The powers are `exp(a·ln x)`: one logarithm and two
-/// exponentials per step instead of two `pow` calls (each about 120 instructions in glibc; the
-/// controller was 1.5% of a tutorial simulation), equal to the powers within a few ulp.
+/// after dividing by the safety factor.
 #[derive(Debug, Clone)]
 pub(crate) struct PiController {
     expo1: f64,
@@ -14,14 +12,8 @@ pub(crate) struct PiController {
     /// Largest step increase factor inverse (`1/fac2`).
     facc2: f64,
     safe: f64,
-    /// `facold^β` of the last accepted step (`facold = max(err, 1e-4)`).
-    facold_beta: f64,
-    /// `facold^β` at a (re)start, `1e-4^β`.
-    start_beta: f64,
+    facold: f64,
 }
-
-/// Hairer's floor of `facold`, the previous accepted error norm.
-const FACOLD_MIN: f64 = 1e-4;
 
 /// Outcome of a controller decision.
 pub(crate) enum Decision {
@@ -41,8 +33,7 @@ impl PiController {
             facc1: 1.0 / 0.2,
             facc2: 1.0 / 10.0,
             safe: 0.9,
-            facold_beta: FACOLD_MIN.powf(beta),
-            start_beta: FACOLD_MIN.powf(beta),
+            facold: 1e-4,
         }
     }
 
@@ -55,24 +46,22 @@ impl PiController {
             facc1: 1.0 / 0.333,
             facc2: 1.0 / 6.0,
             safe: 0.9,
-            facold_beta: FACOLD_MIN.powf(beta),
-            start_beta: FACOLD_MIN.powf(beta),
+            facold: 1e-4,
         }
     }
 
     /// Reset the memory at a (re)start.
     pub(crate) fn reset(&mut self) {
-        self.facold_beta = self.start_beta;
+        self.facold = 1e-4;
     }
 
     /// Decide on a step of size `h` with error norm `err`.
     pub(crate) fn decide(&mut self, h: f64, err: f64) -> Decision {
-        let ln_err = err.ln();
-        let fac11 = (self.expo1 * ln_err).exp();
-        let fac = fac11 / self.facold_beta;
+        let fac11 = err.powf(self.expo1);
+        let fac = fac11 / self.facold.powf(self.beta);
         let fac = (fac / self.safe).min(self.facc1).max(self.facc2);
         if err <= 1.0 {
-            self.facold_beta = (self.beta * ln_err.max(FACOLD_MIN.ln())).exp();
+            self.facold = err.max(1e-4);
             Decision::Accept(h / fac)
         } else {
             Decision::Reject(h / self.facc1.min(fac11 / self.safe))
