@@ -296,6 +296,7 @@ impl Evaluator {
     /// [`Evaluator::run`] reading input array `input` from `values` instead of this evaluator's
     /// buffer and writing output array `output` into `dst`: no copies in or out (the hot loop
     /// of an integrator). Panics if an index is out of range or a slice has the wrong length.
+    #[inline]
     pub fn run_io(&mut self, input: usize, values: &[f64], output: usize, dst: &mut [f64]) {
         if io_input_is_constant(&self.kernel, input, values.len(), output, dst.len()) {
             // a parameter array: the prelude must see it, so it goes into the buffer
@@ -376,6 +377,7 @@ impl EvaluatorX2 {
     /// `output` into `dst`, both in the two-lane layout: no copies in or out (a pair of runs
     /// integrated with their states interleaved). Panics if an index is out of range or a slice
     /// has the wrong length; a constant input goes through the buffer (the prelude reads it).
+    #[inline]
     pub fn run_io(
         &mut self,
         input: usize,
