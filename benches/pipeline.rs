@@ -126,14 +126,8 @@ fn pipeline(c: &mut Criterion) {
         input_schedule: Some(biceps_pulse()),
         ..Default::default()
     };
-    for (name, method) in [
-        ("dopri5", Method::Dopri5),
-        ("tsit5", Method::Tsit5),
-        ("dop853", Method::Dop853),
-        ("radau5", Method::Radau5),
-        ("rodas5p", Method::Rodas5P),
-        ("bdf", Method::Bdf),
-    ] {
+    for method in Method::ALL {
+        let name = method.name();
         let opts = SimOptions {
             method,
             ..SimOptions::default()

@@ -24,15 +24,8 @@ use sinew::{CompiledModel, SimOptions, Simulator, Trajectory};
 fn main() -> Result<(), Box<dyn Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let runs: usize = args.first().map_or(Ok(1000), |a| a.parse())?;
-    let method = match args.get(1).map_or("tsit5", String::as_str) {
-        "dopri5" => Method::Dopri5,
-        "tsit5" => Method::Tsit5,
-        "dop853" => Method::Dop853,
-        "radau5" => Method::Radau5,
-        "rodas5p" => Method::Rodas5P,
-        "bdf" => Method::Bdf,
-        other => return Err(format!("unknown method {other:?}").into()),
-    };
+    let name = args.get(1).map_or("tsit5", String::as_str);
+    let method = Method::from_name(name).ok_or_else(|| format!("unknown method {name:?}"))?;
     let rtol: f64 = args.get(2).map_or(Ok(2e-5), |a| a.parse())?;
     let export = args.iter().any(|a| a == "--export");
 

@@ -195,18 +195,13 @@ impl Spec {
 
 /// A method by its CLI name (case-insensitive).
 pub fn parse_method(name: &str) -> Result<Method, SweepError> {
-    match name.to_ascii_lowercase().as_str() {
-        "dopri5" => Ok(Method::Dopri5),
-        "tsit5" => Ok(Method::Tsit5),
-        "dop853" => Ok(Method::Dop853),
-        "radau5" => Ok(Method::Radau5),
-        "rodas5p" => Ok(Method::Rodas5P),
-        "bdf" => Ok(Method::Bdf),
-        _ => Err(invalid(
+    Method::from_name(name).ok_or_else(|| {
+        let known: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        invalid(
             "method",
-            format!("unknown method `{name}` (dopri5, tsit5, dop853, radau5, rodas5p, bdf)"),
-        )),
-    }
+            format!("unknown method `{name}` ({})", known.join(", ")),
+        )
+    })
 }
 
 /// SplitMix64 (Steele, Lea, Flood 2014): a tiny, seedable, portable PRNG.

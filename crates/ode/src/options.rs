@@ -37,6 +37,32 @@ impl Method {
     pub fn is_implicit(self) -> bool {
         matches!(self, Method::Radau5 | Method::Rodas5P | Method::Bdf)
     }
+
+    /// The method's name as command lines and sweep specs spell it: `dopri5`, `tsit5`, `dop853`,
+    /// `radau5`, `rodas5p`, `bdf`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Tsit5 => "tsit5",
+            Method::Dop853 => "dop853",
+            Method::Radau5 => "radau5",
+            Method::Rodas5P => "rodas5p",
+            Method::Bdf => "bdf",
+        }
+    }
+
+    /// The method called `name` ([`Method::name`], any letter case), or `None`.
+    ///
+    /// ```
+    /// use sinew_ode::Method;
+    /// assert_eq!(Method::from_name("Rodas5P"), Some(Method::Rodas5P));
+    /// assert_eq!(Method::from_name("rk45"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name().eq_ignore_ascii_case(name))
+    }
 }
 
 /// How a method turns the user's `rtol`/`atol` into the target its local
