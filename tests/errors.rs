@@ -376,11 +376,11 @@ fn non_finite_derivative() {
         &SimOptions::default(),
     );
     assert!(samples > 1, "steps before t = 1/2 were accepted");
-    // The NaN appears for t > 1/2, where the last accepted step ends just below.
+    // The NaN appears at a stage from t = 1/2 on; the last accepted step ends just below.
     documented(
         &msg,
         &[
-            "non-finite derivative in component 1 at t = 0.500000000000001",
+            "non-finite derivative in component 1 at t = 0.5 (last accepted",
             "last accepted t = 0.4999999",
         ],
     );

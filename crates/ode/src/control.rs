@@ -12,8 +12,12 @@ pub(crate) struct PiController {
     /// Largest step increase factor inverse (`1/fac2`).
     facc2: f64,
     safe: f64,
-    facold: f64,
+    /// `ln facold`: the log of the last accepted error norm (at least `1e-4`).
+    ln_facold: f64,
 }
+
+/// `ln 1e-4`, the controller's memory at a (re)start.
+const LN_FACOLD0: f64 = -9.210340371976182;
 
 /// Outcome of a controller decision.
 pub(crate) enum Decision {
@@ -33,7 +37,7 @@ impl PiController {
             facc1: 1.0 / 0.2,
             facc2: 1.0 / 10.0,
             safe: 0.9,
-            facold: 1e-4,
+            ln_facold: LN_FACOLD0,
         }
     }
 
@@ -46,24 +50,31 @@ impl PiController {
             facc1: 1.0 / 0.333,
             facc2: 1.0 / 6.0,
             safe: 0.9,
-            facold: 1e-4,
+            ln_facold: LN_FACOLD0,
         }
     }
 
     /// Reset the memory at a (re)start.
     pub(crate) fn reset(&mut self) {
-        self.facold = 1e-4;
+        self.ln_facold = LN_FACOLD0;
     }
 
     /// Decide on a step of size `h` with error norm `err`.
+    ///
+    /// The powers go through one logarithm and one exponential per step,
+    /// `err^expo1 / facold^β = exp(expo1·ln err − β·ln facold)`, with `ln facold` kept from the
+    /// last acceptance: two `powf` calls cost about three times as much (callgrind, tutorial
+    /// Tsit5 run: 23 k of 1.49 M instructions). The result differs from Hairer's `pow` form by a
+    /// few ulps of the step-size factor.
     pub(crate) fn decide(&mut self, h: f64, err: f64) -> Decision {
-        let fac11 = err.powf(self.expo1);
-        let fac = fac11 / self.facold.powf(self.beta);
+        let ln_err = err.ln();
+        let fac = (self.expo1 * ln_err - self.beta * self.ln_facold).exp();
         let fac = (fac / self.safe).min(self.facc1).max(self.facc2);
         if err <= 1.0 {
-            self.facold = err.max(1e-4);
+            self.ln_facold = ln_err.max(LN_FACOLD0);
             Decision::Accept(h / fac)
         } else {
+            let fac11 = (self.expo1 * ln_err).exp();
             Decision::Reject(h / self.facc1.min(fac11 / self.safe))
         }
     }

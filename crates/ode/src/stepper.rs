@@ -72,18 +72,19 @@ impl Ctx<'_> {
 }
 
 /// The first component of `v` that is NaN or infinite. The common all-finite case is one
-/// branch-free pass that vectorizes: `0·x` is a zero for every finite `x` and NaN otherwise, so
-/// two running sums of it (one per lane of a 128-bit register) stay zero exactly when all are
-/// finite; only otherwise is the offending component searched for.
+/// branch-free pass of integer operations that vectorizes: a double is NaN or infinite exactly
+/// when its exponent field is all ones, i.e. when adding one unit of the exponent to the field
+/// (`bits & EXP`) carries into the sign bit; OR-ing those sums over `v` (an associative
+/// reduction, unlike a float sum) leaves the sign bit clear exactly when all are finite. Only
+/// otherwise is the offending component searched for.
+#[inline]
 pub(crate) fn first_nonfinite(v: &[f64]) -> Option<usize> {
-    let mut acc = [0.0_f64; 2];
-    let (pairs, rest) = v.as_chunks::<2>();
-    for p in pairs {
-        acc[0] += 0.0 * p[0];
-        acc[1] += 0.0 * p[1];
-    }
-    let tail = rest.iter().fold(0.0, |a, &x| a + 0.0 * x);
-    if acc[0] + acc[1] + tail == 0.0 {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    const UNIT: u64 = 1 << 52;
+    let any = v
+        .iter()
+        .fold(0u64, |acc, x| acc | ((x.to_bits() & EXP) + UNIT));
+    if any >> 63 == 0 {
         None
     } else {
         v.iter().position(|x| !x.is_finite())
