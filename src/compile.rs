@@ -311,11 +311,20 @@ impl CompiledModel {
         // (once per step of the stiff methods) and the constraint kernels (initial state only)
         // call the library.
         let hot = CompileOptions::default();
+        let rhs_options = CompileOptions {
+            inline_pairs: true,
+            ..CompileOptions::default()
+        };
         let unpaired = CompileOptions {
             pair_calls: false,
             ..CompileOptions::default()
         };
-        let [mass_forcing, outputs, rhs] = irs.map(|ir| Kernel::from_ir(ir, &hot));
+        let [mass_forcing, outputs, rhs] = irs;
+        let (mass_forcing, outputs, rhs) = (
+            Kernel::from_ir(mass_forcing, &hot),
+            Kernel::from_ir(outputs, &hot),
+            Kernel::from_ir(rhs, &rhs_options),
+        );
         let (mass_forcing, outputs, rhs) = (mass_forcing?, outputs?, rhs?);
         let jacobian = jacobian_ir
             .map(|ir| Kernel::from_ir(ir, &unpaired))

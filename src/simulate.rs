@@ -430,7 +430,8 @@ impl<'a> Simulator<'a> {
             }
         };
         let sol = &self.solution;
-        refill(out, model, sol, sol.states().map(|s| s.iter().copied()));
+        refill_meta(out, model, sol);
+        set_rows(&mut out.x, sol.states(), |v, row| v.extend_from_slice(row));
         out.timing.integrate_s = integrate_s;
         if self.with_outputs {
             let names = self
@@ -468,27 +469,38 @@ pub(crate) fn refill<R: Iterator<Item = f64>>(
     sol: &Solution,
     rows: impl ExactSizeIterator<Item = R>,
 ) {
+    refill_meta(out, model, sol);
+    set_rows(&mut out.x, rows, |v, row| v.extend(row));
+}
+
+/// [`refill`] but for the rows: the state names, sample times and work counters of `sol`; no
+/// failure, zero timings.
+fn refill_meta(out: &mut Trajectory, model: &CompiledModel, sol: &Solution) {
     out.state_names.clone_from(&model.state_names);
     out.t.clone_from(&sol.t);
-    set_rows(&mut out.x, rows);
     out.stats = sol.stats;
     out.failure = None;
     out.timing = Timing::default();
 }
 
-/// Copies `rows` into the rows of `x`, reusing the rows already there.
-fn set_rows<R: Iterator<Item = f64>>(
+/// Copies `rows` into the rows of `x` by `write` (appending one row to an empty vector), reusing
+/// the rows already there. A solution's own rows go in by `extend_from_slice`, one copy per row
+/// (an element-wise `extend` cost ~85 instructions per 10-state row, callgrind).
+fn set_rows<R>(
     x: &mut Vec<Vec<f64>>,
     rows: impl ExactSizeIterator<Item = R>,
+    write: impl Fn(&mut Vec<f64>, R),
 ) {
     x.truncate(rows.len());
     let reused = x.len();
     for (k, row) in rows.enumerate() {
         if k < reused {
             x[k].clear();
-            x[k].extend(row);
+            write(&mut x[k], row);
         } else {
-            x.push(row.collect());
+            let mut v = Vec::new();
+            write(&mut v, row);
+            x.push(v);
         }
     }
 }

@@ -50,6 +50,8 @@ pub(crate) struct Mode {
     /// Scalar code without inline math: evaluate two adjacent calls of the same kind
     /// ([`pair_key`](crate::passes::pair_key)) as one two-lane evaluation ([`PairKind`]).
     pub(crate) pair_calls: bool,
+    /// Every paired kind inline (no helper calls; [`crate::CompileOptions::inline_pairs`]).
+    pub(crate) inline_pairs: bool,
 }
 
 /// True for the functions [`crate::vmath`] implements inline.
@@ -278,6 +280,7 @@ fn helper_function(
             inline_math: true,
             fma,
             pair_calls: false,
+            inline_pairs: false,
             fallback,
             helper_out: None,
             now: 0,
@@ -379,6 +382,7 @@ pub(crate) fn define(
             inline_math: mode.inline_math,
             fma: mode.fma,
             pair_calls: mode.pair_calls && mode.lanes == Lanes::One && !mode.inline_math,
+            inline_pairs: mode.inline_pairs,
             fallback: None,
             helper_out: None,
             now: 0,
@@ -408,6 +412,8 @@ struct Emitter<'a, 'b, 'm> {
     inline_math: bool,
     fma: bool,
     pair_calls: bool,
+    /// Paired calls inline, whatever their kind ([`Mode::inline_pairs`]).
+    inline_pairs: bool,
     /// In a two-lane helper: the `preserve_all` helper that calls the library per lane for
     /// [`Emitter::with_fallback`] (instead of calling it directly).
     fallback: Option<(FuncRef, CValue)>,
@@ -595,7 +601,7 @@ impl<'b> Emitter<'_, 'b, '_> {
         // `vmovlhps`), where `scalar_to_vector` first zeroes the register.
         let x = self.b.ins().splat(types::F64X2, a);
         let x = self.b.ins().insertlane(x, b, 1);
-        if kind.inline() {
+        if kind.inline() || self.inline_pairs {
             let saved = self.lanes;
             self.lanes = Lanes::Two;
             let r = self.pair_math(kind, x);

@@ -66,6 +66,12 @@ pub struct CompileOptions {
     /// functions, as inline ones are; with this off the scalar variant is bit-identical to
     /// [`Ir::eval`] and [`emit_c`](crate::emit_c).
     pub pair_calls: bool,
+    /// With [`pair_calls`](Self::pair_calls): evaluate every paired kind inline, `sincos` and
+    /// `asinh` too, instead of calling their helpers (default false). A helper call costs its
+    /// register saves and restores (about 40 instructions a pair); inline code costs Cranelift
+    /// time (about 1 ms more for the tutorial's kernels), so this is for kernels evaluated at
+    /// every integration stage.
+    pub inline_pairs: bool,
 }
 
 impl Default for CompileOptions {
@@ -76,6 +82,7 @@ impl Default for CompileOptions {
             chunk: DEFAULT_CHUNK,
             inline_math: false,
             pair_calls: true,
+            inline_pairs: false,
         }
     }
 }
@@ -221,7 +228,7 @@ impl Kernel {
             kinds.sort_by_key(|k| PairKind::ALL.iter().position(|p| p == k));
             kinds.dedup();
             for kind in kinds {
-                if kind.uses_helper() {
+                if kind.uses_helper() && !options.inline_pairs {
                     for &(name, p) in pair_helpers(kind)? {
                         jb.symbol(name, p as *const u8);
                     }
@@ -249,6 +256,7 @@ impl Kernel {
                 inline_math: lanes == Lanes::Two || options.inline_math,
                 fma,
                 pair_calls: options.pair_calls,
+                inline_pairs: options.inline_pairs,
             };
             let suffix = if lanes == Lanes::Two { "_x2" } else { "" };
             let mut chunks = |f: &Function, p: &Plan| -> Result<Vec<FuncId>> {

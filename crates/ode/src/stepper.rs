@@ -127,11 +127,18 @@ pub(crate) fn error_norm(
 ) -> f64 {
     let n = e.len();
     let (x0, x1, rtol, atol) = (&x0[..n], &x1[..n], &rtol[..n], &atol[..n]);
+    let ratio = |i: usize| e[i] / (atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs()));
     if groups <= 1 {
+        // The ratios two at a time (packed), summed in component order.
         let mut s = 0.0;
-        for i in 0..n {
-            let sk = atol[i] + rtol[i] * x0[i].abs().max(x1[i].abs());
-            let r = e[i] / sk;
+        let pairs = n / 2;
+        for k in 0..pairs {
+            let (r0, r1) = (ratio(2 * k), ratio(2 * k + 1));
+            s += r0 * r0;
+            s += r1 * r1;
+        }
+        if n % 2 == 1 {
+            let r = ratio(n - 1);
             s += r * r;
         }
         return (s / n.max(1) as f64).sqrt();
