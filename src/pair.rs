@@ -20,8 +20,8 @@ use crate::error::Error;
 use crate::import::{InputSchedule, Scenario};
 use crate::selection::OutputSelection;
 use crate::simulate::{
-    ModelSystem, Resolved, SimOptions, Simulator, refill, reset_columns, resolve, set_run_options,
-    zero_schedule,
+    ModelSystem, Resolved, SimOptions, Simulator, refill_pair, reset_columns, resolve,
+    set_run_options, zero_schedule,
 };
 use crate::trajectory::Trajectory;
 
@@ -278,12 +278,7 @@ fn fill_pair(
     out: [&mut Trajectory; 2],
 ) {
     let [a, b] = out;
-    for (lane, o) in [&mut *a, &mut *b].into_iter().enumerate() {
-        let rows = sol
-            .states()
-            .map(|s| s.as_chunks::<2>().0.iter().map(move |v| v[lane]));
-        refill(o, model, sol, rows);
-    }
+    refill_pair([&mut *a, &mut *b], model, sol);
     match outputs {
         Some(ev) => {
             reset_columns(names, &mut a.outputs);
