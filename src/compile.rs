@@ -307,9 +307,10 @@ impl CompiledModel {
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         // The kernels evaluated at every stage or output sample pair their calls (two-lane
-        // inline math, ~10% faster per evaluation, but ~1.6× the compile time); the Jacobian
-        // (once per step of the stiff methods) and the constraint kernels (initial state only)
-        // call the library.
+        // inline math, ~10% faster per evaluation, but ~1.6× the compile time), the rhs kernel
+        // with every pair inline (no helper calls: 1,876 → 1,810 instructions per tutorial
+        // evaluation); the Jacobian (once per step of the stiff methods) and the constraint
+        // kernels (initial state only) call the library.
         let hot = CompileOptions::default();
         let rhs_options = CompileOptions {
             inline_pairs: true,

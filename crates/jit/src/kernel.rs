@@ -68,9 +68,10 @@ pub struct CompileOptions {
     pub pair_calls: bool,
     /// With [`pair_calls`](Self::pair_calls): evaluate every paired kind inline, `sincos` and
     /// `asinh` too, instead of calling their helpers (default false). A helper call costs its
-    /// register saves and restores (about 40 instructions a pair); inline code costs Cranelift
-    /// time (about 1 ms more for the tutorial's kernels), so this is for kernels evaluated at
-    /// every integration stage.
+    /// register saves and restores and the call (the tutorial's rhs kernel, three pairs: 1,876 →
+    /// 1,810 instructions per evaluation, callgrind); inline code is longer to compile (earlier
+    /// measured at about +1 ms on the `(M, F)` kernel, within noise on `sinew bench @tutorial`'s
+    /// total), so this is for kernels evaluated at every integration stage.
     pub inline_pairs: bool,
 }
 
