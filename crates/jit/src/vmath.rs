@@ -469,10 +469,12 @@ impl Vm<'_, '_> {
     /// `(sin x, cos x, big)` (fdlibm `e_rem_pio2.c` medium case, `k_sin.c`, `k_cos.c`).
     ///
     /// Reduction: `n = round(x·2/π)`, `x - n·π/2 = y0 + y1` with `π/2` in three 33-bit parts plus a
-    /// tail (fdlibm's `pio2_1 + pio2_2 + pio2_3 + pio2_3t`, 151 bits). fdlibm subtracts the later
-    /// parts only after detecting cancellation; here they are always subtracted, with exact
-    /// TwoSum steps instead of fdlibm's conditional ones, so `y0 + y1` is exact to far below an
-    /// ulp of `y0` for `|x| ≤` [`TRIG_INLINE_MAX`] without a branch.
+    /// tail (fdlibm's `pio2_1 + pio2_2 + pio2_3 + pio2_3t`, 151 bits). As in fdlibm the first round
+    /// (`pio2_1 + pio2_1t`, about 85 bits) is kept unless it cancelled (`y0`'s exponent more than
+    /// 16 below `x`'s); only then, in a cold block and for those lanes, are the later parts
+    /// subtracted, with exact TwoSum steps instead of fdlibm's conditional ones, so `y0 + y1` is
+    /// exact to far below an ulp of `y0` for `|x| ≤` [`TRIG_INLINE_MAX`]. A lane's result does
+    /// not depend on the other lane's (the cold block blends per lane).
     /// Kernels on `[-π/4, π/4]`: `sin(y) = y + y³·S(y²)` (degree 13, error `< 2^-58`) and
     /// `cos(y) = 1 - y²/2 + y⁴·C(y²)` (degree 14, error `< 2^-58`), both using the tail `y1`.
     /// The quadrant `n mod 4` swaps and negates them (sign bits flipped by `xor`).
@@ -482,6 +484,9 @@ impl Vm<'_, '_> {
     pub(crate) fn sincos(&mut self, x: V) -> (V, V, V) {
         const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI; // fdlibm's invpio2, 0x3fe45f30_6dc9c883
         const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+        const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+        // 2^-16: fdlibm's cancellation threshold (exponent drop) for the second round.
+        const CANCEL: f64 = 1.0 / 65536.0;
         const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
         const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
         const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
@@ -505,11 +510,40 @@ impl Vm<'_, '_> {
         let shift = self.c(SHIFT);
         let kd = self.mla(x, inv, shift);
         let fnn = self.sub(kd, shift);
-        // x - fn·π/2 = r1 - fn·pio2_2 - fn·pio2_3 - fn·pio2_3t with r1 = x - fn·pio2_1 and both
-        // products by pio2_2, pio2_3 exact (33-bit parts, |fn| < 2^20); the two subtractions are
-        // error-free transformations (Knuth's TwoSum), so only fn·pio2_3t and the tail sum round.
+        // fdlibm's first round: x - fn·π/2 ≈ r - fn·pio2_1t, r = x - fn·pio2_1 exact (33-bit
+        // pio2_1, |fn| < 2^20), good to about 85 bits, so to far below an ulp of y0 unless r
+        // cancelled: fdlibm's test, y0's exponent more than 16 below x's, here
+        // |y0| < 2^-16·|x|. Only then (x within ~2^-16 relative of a multiple of π/2, in some
+        // lane) does a cold block compute the three-part reduction, and take it in those lanes.
         let a = self.mulc(fnn, PIO2_1);
         let r1 = self.sub(x, a);
+        let w1 = self.mulc(fnn, PIO2_1T);
+        let y0f = self.sub(r1, w1);
+        let d = self.sub(r1, y0f);
+        let y1f = self.sub(d, w1);
+        let ay = self.b.ins().fabs(y0f);
+        let ax = self.b.ins().fabs(x);
+        let lim = self.mulc(ax, CANCEL);
+        let cancel = self.b.ins().fcmp(FloatCC::LessThan, ay, lim);
+        let any = self.any(cancel);
+        let full = self.b.create_block();
+        let merge = self.b.create_block();
+        let fty = self.fty();
+        let y0 = self.b.append_block_param(merge, fty);
+        let y1 = self.b.append_block_param(merge, fty);
+        self.b.ins().brif(
+            any,
+            full,
+            &[],
+            merge,
+            &[BlockArg::Value(y0f), BlockArg::Value(y1f)],
+        );
+        self.b.set_cold_block(full);
+        self.b.switch_to_block(full);
+        self.b.seal_block(full);
+        // x - fn·π/2 = r1 - fn·pio2_2 - fn·pio2_3 - fn·pio2_3t with both products by pio2_2,
+        // pio2_3 exact (33-bit parts, |fn| < 2^20); the two subtractions are error-free
+        // transformations (Knuth's TwoSum), so only fn·pio2_3t and the tail sum round.
         let w2 = self.mulc(fnn, -PIO2_2);
         let (s2, e2) = self.two_sum(r1, w2);
         let w3 = self.mulc(fnn, -PIO2_3);
@@ -517,9 +551,18 @@ impl Vm<'_, '_> {
         let w4 = self.mulc(fnn, PIO2_3T);
         let tail = self.add(e3, e2);
         let tail = self.sub(tail, w4);
-        let y0 = self.add(s3, tail);
-        let d = self.sub(s3, y0);
-        let y1 = self.add(d, tail);
+        let y0s = self.add(s3, tail);
+        let d = self.sub(s3, y0s);
+        let y1s = self.add(d, tail);
+        let (y0s, y1s) = match self.lanes {
+            Lanes::One => (y0s, y1s),
+            Lanes::Two => (self.blend(cancel, y0s, y0f), self.blend(cancel, y1s, y1f)),
+        };
+        self.b
+            .ins()
+            .jump(merge, &[BlockArg::Value(y0s), BlockArg::Value(y1s)]);
+        self.b.switch_to_block(merge);
+        self.b.seal_block(merge);
 
         let z = self.mul(y0, y0);
         // sin: y0 - ((z·(y1/2 - v·r) - y1) - v·S1), v = z·y0, r = S(z) (fdlibm's grouping, Horner).

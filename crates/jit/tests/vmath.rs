@@ -262,10 +262,20 @@ fn trig_sweeps(h: &mut Harness, seed: u64) {
     h.sweep(n, || rng.uniform(-1e6, 1e6)); // the whole inline range
     // Doubles nearest to multiples of π/2 (the worst cancellation in the reduction), and their
     // neighbours.
-    h.sweep(n, || {
+    let near = |rng: &mut Rng| {
         let k = rng.uniform(-636_000.0, 636_000.0).round();
         let x = k * std::f64::consts::FRAC_PI_2;
         f64::from_bits((x.to_bits() as i64 + rng.below(5) as i64 - 2) as u64)
+    };
+    h.sweep(n, || near(&mut rng));
+    // Those mixed at random with ordinary arguments: lanes that need the three-part reduction
+    // next to lanes that keep the first round (each lane must still equal the one-lane result).
+    h.sweep(n, || {
+        if rng.below(2) == 0 {
+            near(&mut rng)
+        } else {
+            rng.uniform(-4.0, 4.0)
+        }
     });
     // Beyond the inline range (library fallback per lane) and tiny arguments.
     h.sweep(n / 2, || rng.uniform(-1e12, 1e12));
