@@ -212,9 +212,7 @@ pub(crate) fn merge_sincos(f: &Function) -> Function {
 /// arena's id order (atoms first, then every call on them) would otherwise keep inputs and early
 /// call results live across the whole function and spill them around every call (measured: a
 /// 1.5k-operation model runs 2.6x faster with this schedule). Operands containing a call are
-/// visited first and loads and constants last, so fewer values are live across each call, and
-/// among the others the one needing more registers first (Sethi–Ullman; tutorial rhs kernel,
-/// callgrind: 1496 → 1451 instructions per evaluation, spill moves 395 → 352). Then
+/// visited first and loads and constants last, so fewer values are live across each call. Then
 /// every call and the values its argument needs move, in that order, ahead of the call-free rest
 /// (System V keeps no float register across a call): on the tutorial's rhs kernel the spill
 /// traffic around its 16 calls fell from 582 to 567 moves, the in-kernel solve's hundreds of
@@ -235,22 +233,6 @@ pub(crate) fn schedule(f: &Function) -> Function {
             }
         };
     }
-    // Among operands of one rank, the one needing more registers first (Sethi–Ullman): its
-    // result then waits in one register while the lighter ones are computed, instead of the
-    // lighter results waiting through the heavy subtree. `need` is the classic tree count
-    // (`max_j need(a_j) + j` over the operands sorted by decreasing need), which overcounts
-    // shared values but orders siblings well.
-    let mut need = vec![1u32; n];
-    for (i, inst) in f.insts.iter().enumerate() {
-        let mut a = [0u32; 4];
-        let mut k = 0;
-        inst.for_each_arg(|v| {
-            a[k] = need[v.index()];
-            k += 1;
-        });
-        a[..k].sort_unstable_by(|x, y| y.cmp(x));
-        need[i] = (0..k).map(|j| a[j] + j as u32).max().unwrap_or(1);
-    }
     let mut order: Vec<usize> = Vec::with_capacity(n);
     let mut done = vec![false; n];
     let mut stack: Vec<(usize, usize)> = Vec::new();
@@ -270,7 +252,7 @@ pub(crate) fn schedule(f: &Function) -> Function {
                 a[k] = v;
                 k += 1;
             });
-            a[..k].sort_by_key(|v| (rank[v.index()], std::cmp::Reverse(need[v.index()])));
+            a[..k].sort_by_key(|v| rank[v.index()]);
             if *next < k {
                 let c = a[*next].index();
                 *next += 1;
