@@ -308,7 +308,7 @@ impl CompiledModel {
         let start = Instant::now();
         // The kernels evaluated at every stage or output sample pair their calls (two-lane
         // inline math, ~10% faster per evaluation, but ~1.6× the compile time), the rhs kernel
-        // with every pair inline (no helper calls: 1,876 → 1,810 instructions per tutorial
+        // with every pair inline (no helper calls: about 65 instructions fewer per tutorial
         // evaluation); the Jacobian (once per step of the stiff methods) and the constraint
         // kernels (initial state only) call the library.
         let hot = CompileOptions::default();

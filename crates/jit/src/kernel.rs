@@ -68,8 +68,8 @@ pub struct CompileOptions {
     pub pair_calls: bool,
     /// With [`pair_calls`](Self::pair_calls): evaluate every paired kind inline, `sincos` and
     /// `asinh` too, instead of calling their helpers (default false). A helper call costs its
-    /// register saves and restores and the call (the tutorial's rhs kernel, three pairs: 1,876 →
-    /// 1,810 instructions per evaluation, callgrind); inline code is longer to compile (earlier
+    /// register saves and restores and the call (the tutorial's rhs kernel, three pairs: about 65
+    /// fewer instructions per evaluation inline, callgrind); inline code is longer to compile (earlier
     /// measured at about +1 ms on the `(M, F)` kernel, within noise on `sinew bench @tutorial`'s
     /// total), so this is for kernels evaluated at every integration stage.
     pub inline_pairs: bool,
