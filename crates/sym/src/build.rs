@@ -289,7 +289,9 @@ impl Arena {
         }
     }
 
-    /// `base ^ exponent`.
+    /// `base ^ exponent`, simplified for real values: numbers fold, `(b^m)^k = b^(m·k)` for an
+    /// integer `k`, `(b^(2m))^n = |b|^(2m·n)` when `2m·n` is an integer (so `√(b²) = |b|`),
+    /// `|b|^(2m) = b^(2m)`, and `(x·y)^k = x^k·y^k` for an integer `k`.
     pub fn pow(&self, base: Expr, exponent: Expr) -> Expr {
         if let Some(n) = self.as_number(exponent) {
             if n.is_zero() {
@@ -307,6 +309,26 @@ impl Arena {
                 Node::Pow(b, e) if n.as_integer().is_some() => {
                     let ne = self.mul(e, exponent);
                     return self.pow(b, ne);
+                }
+                // |b|^(2m) = b^(2m) for real b.
+                Node::Func(Func::Abs, b) if n.as_integer().is_some_and(|k| k % 2 == 0) => {
+                    return self.pow(b, exponent);
+                }
+                Node::Pow(b, e) => {
+                    // (b^(2m))^n = |b|^(2m·n) for real b when 2m·n is an integer: √(b²) = |b|,
+                    // exact in floating point too (`sqrt(fl(b·b)) = |b|` in binary64 unless
+                    // `b·b` over- or underflows), and one `fabs` where the kernel would
+                    // square and take a square root (latency on the kernel's critical path).
+                    let product = self.as_number(e).and_then(|e| {
+                        let even = e.as_integer().is_some_and(|k| k % 2 == 0);
+                        let p = e * n;
+                        (even && p.as_integer().is_some()).then_some(p)
+                    });
+                    if let Some(p) = product {
+                        let abs = self.func(Func::Abs, b);
+                        let p = self.number(p);
+                        return self.pow(abs, p);
+                    }
                 }
                 Node::Mul(xs) if n.as_integer().is_some() => {
                     let parts: Vec<Expr> = xs.iter().map(|&x| self.pow(x, exponent)).collect();

@@ -35,6 +35,21 @@ fn like_terms_and_powers_collect() {
     assert_eq!(a.mul(a.powi(x, 2), a.powi(x, -2)), a.int(1));
     assert_eq!(a.sub(x, x), a.int(0));
     assert_eq!(a.pow(a.powi(x, 2), a.int(3)), a.powi(x, 6));
+    // Real symbols: √(x²) = |x|, (x²)^(-1/2) = 1/|x|, (x⁶)^(1/2) = |x|³, (x⁴)^(1/2) = x²,
+    // but (x²)^(1/4) stays.
+    let abs_x = a.abs(x);
+    let half = a.rational(1, 2).unwrap();
+    assert_eq!(a.sqrt(a.powi(x, 2)), abs_x);
+    assert_eq!(
+        a.pow(a.powi(x, 2), a.rational(-1, 2).unwrap()),
+        a.powi(abs_x, -1)
+    );
+    assert_eq!(a.pow(a.powi(x, 6), half), a.powi(abs_x, 3));
+    assert_eq!(a.pow(a.powi(x, 4), half), a.powi(x, 2));
+    assert!(matches!(
+        a.node(a.pow(a.powi(x, 2), a.rational(1, 4).unwrap())),
+        Node::Pow(..)
+    ));
     // (x*y)^2 -> x^2*y^2
     let y = a.symbol("y");
     assert_eq!(a.powi(a.mul(x, y), 2), a.mul(a.powi(x, 2), a.powi(y, 2)));
