@@ -745,8 +745,12 @@ impl<'b> Emitter<'_, 'b, '_> {
         let no_stores: Vec<(usize, usize)> = Vec::new();
         // The last instruction reading each value, for the operand order of fused multiply-adds.
         let mut last_use = vec![0usize; f.insts.len()];
+        let mut uses = vec![0u32; f.insts.len()];
         for (j, inst) in f.insts.iter().enumerate() {
-            inst.for_each_arg(|a| last_use[a.index()] = j);
+            inst.for_each_arg(|a| {
+                last_use[a.index()] = j;
+                uses[a.index()] += 1;
+            });
         }
         let mut i = range.start;
         while i < range.end {
@@ -804,6 +808,14 @@ impl<'b> Emitter<'_, 'b, '_> {
                 }
             }
             let value = match inst {
+                // One lane: a constant read once stays an `f64const`, which the x86-64 backend
+                // folds into its user as a constant-pool operand; one read more often is loaded
+                // from the pool into a register (one instruction) instead of built in a
+                // general register and moved over (`movabs` + `movq`, Cranelift's `f64const`).
+                Inst::Const(F64(x)) if self.lanes == Lanes::One && uses[i] > 1 => {
+                    let v = self.vm().vconst(types::F64X2, x.to_bits());
+                    self.b.ins().extractlane(v, 0)
+                }
                 Inst::Const(F64(x)) => self.constant(x),
                 Inst::Load { array, index } => {
                     self.born.insert(i, i);

@@ -91,7 +91,7 @@ impl Vm<'_, '_> {
     /// x86-64 backend of Cranelift 0.135 does not fold a `vconst` into the user's memory operand
     /// (nor a `load` whose value feeds, even indirectly, a value used twice), so each use costs
     /// one load instruction; a table of constants behind one base pointer measured no better.
-    fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
+    pub(crate) fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
         let mut bytes = lane_bits.to_le_bytes().to_vec();
         bytes.extend_from_slice(&lane_bits.to_le_bytes());
         let pool = &mut self.b.func.dfg.constants;
