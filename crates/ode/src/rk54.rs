@@ -86,65 +86,77 @@ impl<T: Pair54> Rk54<T> {
         let n = self.x.len();
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
         let (x, xs) = (&self.x[..n], &mut self.xs[..n]);
-        // Every vector resliced to length n, so the loops below compile without bounds checks.
-        let (k1, k2, k3, k4, k5, k6, k7) = (
-            &mut k1[..n],
-            &mut k2[..n],
-            &mut k3[..n],
-            &mut k4[..n],
-            &mut k5[..n],
-            &mut k6[..n],
-            &mut k7[..n],
-        );
-        for i in 0..n {
-            xs[i] = x[i] + h * a[0][0] * k1[i];
-        }
+        combine(xs, x, h, [a[0][0]], [&k1[..]]);
         ctx.rhs(sys, t + c[0] * h, xs, k2)?;
-        for i in 0..n {
-            xs[i] = x[i] + h * (a[1][0] * k1[i] + a[1][1] * k2[i]);
-        }
+        combine(xs, x, h, [a[1][0], a[1][1]], [&k1[..], k2]);
         ctx.rhs(sys, t + c[1] * h, xs, k3)?;
-        for i in 0..n {
-            xs[i] = x[i] + h * (a[2][0] * k1[i] + a[2][1] * k2[i] + a[2][2] * k3[i]);
-        }
+        combine(xs, x, h, [a[2][0], a[2][1], a[2][2]], [&k1[..], k2, k3]);
         ctx.rhs(sys, t + c[2] * h, xs, k4)?;
-        for i in 0..n {
-            xs[i] =
-                x[i] + h * (a[3][0] * k1[i] + a[3][1] * k2[i] + a[3][2] * k3[i] + a[3][3] * k4[i]);
-        }
+        let r = &a[3];
+        combine(xs, x, h, [r[0], r[1], r[2], r[3]], [&k1[..], k2, k3, k4]);
         ctx.rhs(sys, t + c[3] * h, xs, k5)?;
-        for i in 0..n {
-            xs[i] = x[i]
-                + h * (a[4][0] * k1[i]
-                    + a[4][1] * k2[i]
-                    + a[4][2] * k3[i]
-                    + a[4][3] * k4[i]
-                    + a[4][4] * k5[i]);
-        }
+        let r = &a[4];
+        combine(
+            xs,
+            x,
+            h,
+            [r[0], r[1], r[2], r[3], r[4]],
+            [&k1[..], k2, k3, k4, k5],
+        );
         ctx.rhs(sys, t_new, xs, k6)?;
         let xn = &mut self.x_new[..n];
-        for i in 0..n {
-            xn[i] = x[i]
-                + h * (a[5][0] * k1[i]
-                    + a[5][1] * k2[i]
-                    + a[5][2] * k3[i]
-                    + a[5][3] * k4[i]
-                    + a[5][4] * k5[i]
-                    + a[5][5] * k6[i]);
-        }
+        let r = &a[5];
+        combine(
+            xn,
+            x,
+            h,
+            [r[0], r[1], r[2], r[3], r[4], r[5]],
+            [&k1[..], k2, k3, k4, k5, k6],
+        );
         ctx.rhs(sys, t_new, xn, k7)?;
-        let err = &mut self.err[..n];
-        for i in 0..n {
-            err[i] = h
-                * (e[0] * k1[i]
-                    + e[1] * k2[i]
-                    + e[2] * k3[i]
-                    + e[3] * k4[i]
-                    + e[4] * k5[i]
-                    + e[5] * k6[i]
-                    + e[6] * k7[i]);
-        }
+        error_estimate(&mut self.err[..n], h, e, [&k1[..], k2, k3, k4, k5, k6, k7]);
         Ok(())
+    }
+}
+
+/// `out = x + h·Σ_j w_j k_j` componentwise, summed left to right (the first stage as
+/// `x + (h·w)·k`, as it has always been rounded). A function of its own so that `out`, a `&mut`
+/// argument, is known not to alias `x` or the stages: inlined into [`Rk54::stages`], where every
+/// vector is a field of one struct, the loops otherwise carry run-time overlap checks and a
+/// scalar fallback.
+#[inline(always)]
+fn combine<const S: usize>(out: &mut [f64], x: &[f64], h: f64, w: [f64; S], k: [&[f64]; S]) {
+    let n = out.len();
+    let x = &x[..n];
+    let k: [&[f64]; S] = std::array::from_fn(|j| &k[j][..n]);
+    if S == 1 {
+        let hw = h * w[0];
+        for i in 0..n {
+            out[i] = x[i] + hw * k[0][i];
+        }
+        return;
+    }
+    for i in 0..n {
+        let mut acc = w[0] * k[0][i];
+        for j in 1..S {
+            acc += w[j] * k[j][i];
+        }
+        out[i] = x[i] + h * acc;
+    }
+}
+
+/// `err = h·Σ_j e_j k_j` componentwise, summed left to right (see [`combine`] for why a
+/// function).
+#[inline(always)]
+fn error_estimate(err: &mut [f64], h: f64, e: &[f64; 7], k: [&[f64]; 7]) {
+    let n = err.len();
+    let k: [&[f64]; 7] = std::array::from_fn(|j| &k[j][..n]);
+    for i in 0..n {
+        let mut acc = e[0] * k[0][i];
+        for j in 1..7 {
+            acc += e[j] * k[j][i];
+        }
+        err[i] = h * acc;
     }
 }
 
