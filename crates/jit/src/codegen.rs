@@ -743,14 +743,10 @@ impl<'b> Emitter<'_, 'b, '_> {
             Cmp::Ge => FloatCC::GreaterThanOrEqual,
         };
         let no_stores: Vec<(usize, usize)> = Vec::new();
-        // The last instruction reading each value, for the operand order of fused multiply-adds.
-        let mut last_use = vec![0usize; f.insts.len()];
+        // How often each value is read (a constant read more than once is loaded, see below).
         let mut uses = vec![0u32; f.insts.len()];
-        for (j, inst) in f.insts.iter().enumerate() {
-            inst.for_each_arg(|a| {
-                last_use[a.index()] = j;
-                uses[a.index()] += 1;
-            });
+        for inst in &f.insts {
+            inst.for_each_arg(|a| uses[a.index()] += 1);
         }
         let mut i = range.start;
         while i < range.end {
@@ -856,17 +852,9 @@ impl<'b> Emitter<'_, 'b, '_> {
                         BinaryOp::Max => ins.fmax(a, c),
                     }
                 }
-                Inst::MulAdd(x, y, _) if self.fma || self.lanes == Lanes::One => {
+                Inst::MulAdd(..) if self.fma || self.lanes == Lanes::One => {
                     // Without a hardware FMA Cranelift calls the library's `fma` (exact, slow).
-                    // x86-64's `vfmadd213` overwrites the first factor, which the register
-                    // allocator must first copy if it is read later: when only the second
-                    // factor dies here, it goes first (the product commutes exactly).
-                    let (p, q) = if last_use[x.index()] > i && last_use[y.index()] <= i {
-                        (args[1], args[0])
-                    } else {
-                        (args[0], args[1])
-                    };
-                    self.b.ins().fma(p, q, args[2])
+                    self.b.ins().fma(args[0], args[1], args[2])
                 }
                 Inst::MulAdd(..) => {
                     // Two lanes without a hardware FMA: the library's `fma` per lane.
