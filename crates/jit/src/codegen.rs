@@ -29,7 +29,7 @@ use crate::error::{JitError, Result};
 use crate::ir::{F64, Function, Inst};
 use crate::math;
 use crate::op::{BinaryOp, MathFn, UnaryOp};
-use crate::passes::partner;
+use crate::passes::{partner, use_counts};
 use crate::vmath::Vm;
 
 /// Scalar or two lanes at once.
@@ -744,10 +744,7 @@ impl<'b> Emitter<'_, 'b, '_> {
         };
         let no_stores: Vec<(usize, usize)> = Vec::new();
         // How often each value is read (a constant read more than once is loaded, see below).
-        let mut uses = vec![0u32; f.insts.len()];
-        for inst in &f.insts {
-            inst.for_each_arg(|a| uses[a.index()] += 1);
-        }
+        let uses = use_counts(f);
         let mut i = range.start;
         while i < range.end {
             let inst = f.insts[i];

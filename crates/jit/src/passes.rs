@@ -77,7 +77,8 @@ fn finish(f: &Function, b: Builder, remap: impl Fn(Value) -> Value) -> Function 
     }
 }
 
-fn use_counts(f: &Function) -> Vec<u32> {
+/// How often each value of `f` is read: by instructions, and once per appearance among the results.
+pub(crate) fn use_counts(f: &Function) -> Vec<u32> {
     let mut uses = vec![0u32; f.insts.len()];
     for inst in &f.insts {
         inst.for_each_arg(|a| uses[a.index()] += 1);
