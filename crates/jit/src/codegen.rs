@@ -310,6 +310,9 @@ pub(crate) struct Plan {
     /// Whether results that are constants are stored (false for a kernel's main function: its
     /// evaluators write them once, see [`crate::Kernel::constant_outputs`]).
     pub(crate) store_constants: bool,
+    /// How often each value is read ([`use_counts`]): a one-lane constant read more than once is
+    /// loaded from the constant pool.
+    uses: Vec<u32>,
 }
 
 /// Cuts `f` into chunks of about `chunk` instructions (never between a `sincos` and its `cos.of`).
@@ -350,6 +353,7 @@ pub(crate) fn plan(f: &Function, chunk: usize) -> Plan {
         slot,
         scratch_len: scratch_len as usize,
         store_constants: true,
+        uses: use_counts(f),
     }
 }
 
@@ -743,8 +747,6 @@ impl<'b> Emitter<'_, 'b, '_> {
             Cmp::Ge => FloatCC::GreaterThanOrEqual,
         };
         let no_stores: Vec<(usize, usize)> = Vec::new();
-        // How often each value is read (a constant read more than once is loaded, see below).
-        let uses = use_counts(f);
         let mut i = range.start;
         while i < range.end {
             let inst = f.insts[i];
@@ -805,7 +807,7 @@ impl<'b> Emitter<'_, 'b, '_> {
                 // folds into its user as a constant-pool operand; one read more often is loaded
                 // from the pool into a register (one instruction) instead of built in a
                 // general register and moved over (`movabs` + `movq`, Cranelift's `f64const`).
-                Inst::Const(F64(x)) if self.lanes == Lanes::One && uses[i] > 1 => {
+                Inst::Const(F64(x)) if self.lanes == Lanes::One && plan.uses[i] > 1 => {
                     let v = self.vm().vconst(types::F64X2, x.to_bits());
                     self.b.ins().extractlane(v, 0)
                 }
