@@ -207,9 +207,22 @@ impl Vm<'_, '_> {
                 .iter()
                 .fold(y, |y, &(cond, v)| self.b.ins().select(cond, v, y));
         }
-        let mut any = rare[0].0;
-        for &(cond, _) in &rare[1..] {
-            any = self.b.ins().bor(any, cond);
+        let conds: Vec<V> = rare.iter().map(|&(cond, _)| cond).collect();
+        self.rare_path(&conds, y, |vm| {
+            rare.iter().fold(y, |y, &(cond, v)| vm.blend(cond, v, y))
+        })
+    }
+
+    /// Two lanes: `fast`, unless any of `conds` holds (rarely, in any lane); then what `slow`
+    /// computes, in a cold block, so the usual path pays one test and none of `slow`'s work.
+    /// `slow` must give `fast`'s value wherever `fast` is right (it serves both lanes). One lane
+    /// has no use for it: a caller there computes `slow`'s value alone (a `select` would compute
+    /// both).
+    fn rare_path(&mut self, conds: &[V], fast: V, slow: impl FnOnce(&mut Self) -> V) -> V {
+        debug_assert!(self.lanes == Lanes::Two, "rare_path is for two lanes");
+        let mut any = conds[0];
+        for &c in &conds[1..] {
+            any = self.b.ins().bor(any, c);
         }
         let any = self.b.ins().vany_true(any);
         let special = self.b.create_block();
@@ -217,15 +230,31 @@ impl Vm<'_, '_> {
         let param = self.b.append_block_param(merge, types::F64X2);
         self.b
             .ins()
-            .brif(any, special, &[], merge, &[BlockArg::Value(y)]);
+            .brif(any, special, &[], merge, &[BlockArg::Value(fast)]);
         self.b.set_cold_block(special);
         self.b.switch_to_block(special);
         self.b.seal_block(special);
-        let blended = rare.iter().fold(y, |y, &(cond, v)| self.blend(cond, v, y));
-        self.b.ins().jump(merge, &[BlockArg::Value(blended)]);
+        let v = slow(self);
+        self.b.ins().jump(merge, &[BlockArg::Value(v)]);
+        // Every block `slow` made is cold too (its own selects branch), so the whole slow path
+        // is laid out after the usual one: those blocks follow `special` in the layout.
+        let mut block = Some(special);
+        while let Some(k) = block {
+            self.b.set_cold_block(k);
+            block = self.b.func.layout.next_block(k);
+        }
         self.b.switch_to_block(merge);
         self.b.seal_block(merge);
         param
+    }
+
+    /// `if cond { a } else { b }` lane by lane, with no branch: `select` on one lane, a blend on
+    /// two (for cold paths, where the lanes may disagree).
+    fn choose_lanes(&mut self, cond: V, a: V, b: V) -> V {
+        match self.lanes {
+            Lanes::One => self.b.ins().select(cond, a, b),
+            Lanes::Two => self.blend(cond, a, b),
+        }
     }
 
     /// The plain lane-wise select of two lanes: `bitselect` (a `blendv`) on the mask.
@@ -307,15 +336,17 @@ impl Vm<'_, '_> {
     /// ln2_lo` (`ln2_hi` has 32 significant bits, so `k·ln2_hi` and `x - k·ln2_hi` are exact). Then
     /// `e^r = 1 + 2r/(2 - c)` with `c = r - r²·P(r²)`, `P` of degree 4 in `r²` (fdlibm's P1..P5: the
     /// Remez fit `r·(e^r + 1)/(e^r - 1) ≈ 2 + r²·P(r²)`, error `< 2^-59`),
-    /// evaluated as `1 - ((lo - r·c/(2-c)) - hi)`. The scaling by `2^k` is split into `2^k1·2^k2`
-    /// (`k1 = ⌊k/2⌋`), so results down to the subnormal range round once. `x > 709.78…` → `+∞`,
+    /// evaluated as `1 - ((lo - r·c/(2-c)) - hi)`. The scaling by `2^k` is one product for
+    /// `-708 ≤ x ≤ 709`; elsewhere (a cold path) it is split into `2^k1·2^k2` (`k1 = ⌊k/2⌋`), so
+    /// results down to the subnormal range round once. `x > 709.78…` → `+∞`,
     /// `x < -745.13…` → `+0`, NaN → NaN.
     pub(crate) fn exp(&mut self, x: V) -> V {
         const INV_LN2: f64 = std::f64::consts::LOG2_E; // fdlibm's invln2, 0x3ff71547_652b82fe
         const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
         const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
-        const OVERFLOW: f64 = 7.097_827_128_933_839_730_96e2;
-        const UNDERFLOW: f64 = -7.451_332_191_019_411_084_20e2;
+        // The range of the usual path: `k = round(x/ln2)` within [-1021, 1023], 2^k normal.
+        const FAST_MAX: f64 = 709.0;
+        const FAST_MIN: f64 = -708.0;
         let inv = self.c(INV_LN2);
         let shift = self.c(SHIFT);
         let kd = self.mla(x, inv, shift);
@@ -325,8 +356,31 @@ impl Vm<'_, '_> {
         let lo = self.mulc(kf, LN2_LO);
         let r = self.sub(hi, lo);
         let y = self.exp_kernel(r, hi, lo);
-        // k as an integer, then 2^k = 2^k1 · 2^k2 with k1 = ⌊k/2⌋ (`+2048` keeps the shift logical).
         let kb = self.bits(kd);
+        if self.lanes == Lanes::One {
+            return self.exp_scale(x, y, kb);
+        }
+        // Usual path, `-708 ≤ x ≤ 709` (so `-1021 ≤ k ≤ 1023`): one product with 2^k, whose
+        // exponent field is `bits(kd) - bits(SHIFT) + 1023` (one integer add).
+        let e = self.iadd(kb, 1023u64.wrapping_sub(SHIFT.to_bits()));
+        let e = self.shl(e, 52);
+        let s = self.float(e);
+        let fast = self.mul(y, s);
+        let high = self.cmpc(FloatCC::GreaterThan, x, FAST_MAX);
+        let low = self.cmpc(FloatCC::LessThan, x, FAST_MIN);
+        // Elsewhere (a cold path): 2^k = 2^k1 · 2^k2 with k1 = ⌊k/2⌋ (`+2048` keeps the shift
+        // logical), so results down to the subnormal range round once; then overflow and
+        // underflow. Where the usual path is exact the two agree bit for bit (each rounds
+        // `y·2^k` once), so the cold path's result serves every lane.
+        self.rare_path(&[high, low], fast, |vm| vm.exp_scale(x, y, kb))
+    }
+
+    /// `e^x = y·2^k` for every `x`, from `y = e^r` and `kb`, the bits of `kd` (see [`Vm::exp`]):
+    /// `2^k = 2^k1 · 2^k2` with `k1 = ⌊k/2⌋` (`+2048` keeps the shift logical), so results down
+    /// to the subnormal range round once; then overflow to `+∞` and underflow to `+0`.
+    fn exp_scale(&mut self, x: V, y: V, kb: V) -> V {
+        const OVERFLOW: f64 = 7.097_827_128_933_839_730_96e2;
+        const UNDERFLOW: f64 = -7.451_332_191_019_411_084_20e2;
         let sb = self.ci(SHIFT.to_bits());
         let k = self.b.ins().isub(kb, sb);
         let k1 = self.iadd(k, 2048);
@@ -341,7 +395,8 @@ impl Vm<'_, '_> {
         let inf = self.c(f64::INFINITY);
         let under = self.cmpc(FloatCC::LessThan, x, UNDERFLOW);
         let zero = self.c(0.0);
-        self.sel_rare_chain(&[(over, inf), (under, zero)], y)
+        let y = self.choose_lanes(over, inf, y);
+        self.choose_lanes(under, zero, y)
     }
 
     /// fdlibm's `e^r` for `r = hi - lo`, `|r| ≤ ln2/2`: `1 - ((lo - r·c/(2-c)) - hi)`.
@@ -373,6 +428,40 @@ impl Vm<'_, '_> {
     /// `< 2^-58.45`); `ln x = k·ln2_hi + (ln(1+f) + k·ln2_lo)`. `ln 0 = -∞`, `ln(x<0) = NaN`,
     /// `ln ∞ = ∞`, NaN → NaN.
     pub(crate) fn log(&mut self, x: V) -> V {
+        if self.lanes == Lanes::One {
+            return self.log_full(x);
+        }
+        // Usual path, a finite normal `x > 0`: no subnormal scaling, no special values.
+        let fast = self.log_core(x, None);
+        let min = self.c(f64::MIN_POSITIVE);
+        let low = self.b.ins().fcmp(FloatCC::UnorderedOrLessThan, x, min);
+        let high = self.cmpc(FloatCC::GreaterThan, x, f64::MAX);
+        self.rare_path(&[low, high], fast, |vm| vm.log_full(x))
+    }
+
+    /// [`Vm::log`] for every `x`: subnormals scaled by `2^54` first, then the special values
+    /// (`ln 0 = -∞`, `ln(x<0) = NaN`, `ln ∞ = ∞`, NaN → NaN). For a normal `x` it computes what
+    /// the usual path does, bit for bit (the scaling and the selects leave `x` as it is).
+    fn log_full(&mut self, x: V) -> V {
+        let sub = self.cmpc(FloatCC::LessThan, x, f64::MIN_POSITIVE);
+        let scaled = self.mulc(x, 18_014_398_509_481_984.0); // 2^54
+        let adj = self.c(54.0);
+        let zero = self.c(0.0);
+        let sa = self.sel_many(sub, &[(scaled, x), (adj, zero)], true);
+        let (xs, adj) = (sa[0], sa[1]);
+        let y = self.log_core(xs, Some(adj));
+        let neg = self.cmpc(FloatCC::LessThan, x, 0.0);
+        let nan = self.c(f64::NAN);
+        let zero_in = self.cmpc(FloatCC::Equal, x, 0.0);
+        let ninf = self.c(f64::NEG_INFINITY);
+        let inf_in = self.cmpc(FloatCC::Equal, x, f64::INFINITY);
+        let nan_in = self.b.ins().fcmp(FloatCC::Unordered, x, x);
+        self.sel_rare_chain(&[(neg, nan), (zero_in, ninf), (inf_in, x), (nan_in, x)], y)
+    }
+
+    /// `ln xs` for a finite normal `xs > 0`, less `adj·ln2` when given (the exponent added by
+    /// scaling a subnormal).
+    fn log_core(&mut self, xs: V, adj: Option<V>) -> V {
         const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
         const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
         const LG: [f64; 7] = [
@@ -384,12 +473,6 @@ impl Vm<'_, '_> {
             1.531_383_769_920_937_332e-1,
             1.479_819_860_511_658_591e-1,
         ];
-        let sub = self.cmpc(FloatCC::LessThan, x, f64::MIN_POSITIVE);
-        let scaled = self.mulc(x, 18_014_398_509_481_984.0); // 2^54
-        let adj = self.c(54.0);
-        let zero = self.c(0.0);
-        let sa = self.sel_many(sub, &[(scaled, x), (adj, zero)], true);
-        let (xs, adj) = (sa[0], sa[1]);
         // Shift the mantissa range so the exponent field counts from √2/2 (musl's trick).
         let u = self.bits(xs);
         let u = self.iadd(u, (0x3ff0_0000u64 - 0x3fe6_a09e) << 32);
@@ -398,7 +481,10 @@ impl Vm<'_, '_> {
         let eb = self.iadd(e, 0x4330_0000_0000_0000);
         let ef = self.float(eb);
         let dk = self.addc(ef, -(4_503_599_627_370_496.0 + 1023.0));
-        let dk = self.sub(dk, adj);
+        let dk = match adj {
+            Some(adj) => self.sub(dk, adj),
+            None => dk,
+        };
         let m = self.band(u, 0x000f_ffff_ffff_ffff);
         let m = self.iadd(m, 0x3fe6_a09e_u64 << 32);
         let m = self.float(m);
@@ -423,14 +509,7 @@ impl Vm<'_, '_> {
         let y = self.sub(y, hfsq);
         let y = self.add(y, f);
         let kh = self.mulc(dk, LN2_HI);
-        let y = self.add(y, kh);
-        let neg = self.cmpc(FloatCC::LessThan, x, 0.0);
-        let nan = self.c(f64::NAN);
-        let zero_in = self.cmpc(FloatCC::Equal, x, 0.0);
-        let ninf = self.c(f64::NEG_INFINITY);
-        let inf_in = self.cmpc(FloatCC::Equal, x, f64::INFINITY);
-        let nan_in = self.b.ins().fcmp(FloatCC::Unordered, x, x);
-        self.sel_rare_chain(&[(neg, nan), (zero_in, ninf), (inf_in, x), (nan_in, x)], y)
+        self.add(y, kh)
     }
 
     /// `asinh x`, as [`sinew_sym::asinh`] computes it: `ln(1 + t)` with `t = |x| + x²/(1 + √(1 + x²))`,
@@ -665,15 +744,14 @@ impl Vm<'_, '_> {
         let frac = self.div(num, den);
         let one = self.c(1.0);
         let big = self.sub(one, frac);
-        // copysign(big, x): big ≥ 0.
-        let bb = self.bits(big);
-        let xb = self.bits(x);
-        let sign = self.band(xb, 1 << 63);
-        let bb = self.b.ins().bor(bb, sign);
-        let big = self.float(bb);
         let small = self.add(x, frac);
         let y = self.sel(large, big, small);
-        let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
-        self.sel_rare(is_zero, x, y)
+        // x's sign on y: `big ≥ 0`, and `small` already has it (|frac| < |x|) but for x = -0,
+        // where it is +0; or-ing the sign bit in gives -0 there and changes nothing else.
+        let yb = self.bits(y);
+        let xb = self.bits(x);
+        let sign = self.band(xb, 1 << 63);
+        let yb = self.b.ins().bor(yb, sign);
+        self.float(yb)
     }
 }

@@ -177,6 +177,15 @@ fn specials() -> Vec<f64> {
         -745.1332191019411,
         -745.1332191019412,
         -746.0,
+        // the edges of exp's one-product scaling (-708 ≤ x ≤ 709) and of k = 1023/1024, -1022/-1023
+        709.0,
+        709.000_000_000_1,
+        -708.0,
+        -708.000_000_000_1,
+        709.436_139_303_1,
+        709.436_139_303_2,
+        -708.742_276_613_3,
+        -708.742_276_613_4,
         0.625,
         -0.625,
         0.624_999_999_999_999_9,
@@ -233,6 +242,7 @@ fn exp_within_bound() {
     h.sweep(n, || rng.uniform(-746.0, 710.0)); // whole range incl. overflow/underflow
     h.sweep(n, || rng.uniform(-2.0, 2.0));
     h.sweep(n, || rng.uniform(-745.2, -708.0)); // subnormal results
+    h.sweep(n / 4, || rng.uniform(705.0, 710.0)); // around the cold path's upper edge
     h.sweep(n, || {
         rng.uniform(-1e-6, 1e-6) * rng.uniform(0.0, 1.0).powi(20)
     });
