@@ -177,6 +177,15 @@ impl PairKind {
     }
 }
 
+/// The symbol of the `preserve_all` helper ([`define_fallback_helper`]) that calls library
+/// function `c` per lane, if there is one (kernels import it, see `kernel.rs`).
+fn fallback_helper_symbol(c: Callee) -> Option<&'static str> {
+    PairKind::ALL
+        .iter()
+        .find(|k| k.fallback() == Some(c))
+        .and_then(|k| k.fallback_symbol())
+}
+
 /// The signature of a two-lane helper, `fn(x: f64x2, out: *mut f64x2)` under the `preserve_all`
 /// convention: the helper saves every register it writes, so a call clobbers nothing and the
 /// caller keeps its values in registers across it. The results go to `out[0..n]` (16 bytes
@@ -208,14 +217,9 @@ pub(crate) fn define_pair_helper(
     fma: bool,
 ) -> Result<Vec<(&'static str, FuncId)>> {
     let mut ids = Vec::with_capacity(2);
-    let fallback = match (kind.fallback(), kind.fallback_symbol()) {
-        (Some(c), Some(name)) => {
-            let id = helper_function(module, ctx, fctx, name, fma, None, |e, x| e.call(c, &[x]))?;
-            ids.push((name, id));
-            Some(id)
-        }
-        _ => None,
-    };
+    let fallback = define_fallback_helper(module, ctx, fctx, kind, fma)?;
+    ids.extend(fallback);
+    let fallback = fallback.map(|(_, id)| id);
     let id = helper_function(module, ctx, fctx, kind.symbol(), fma, fallback, |e, x| {
         e.pair_math(kind, x)
     })?;
@@ -247,6 +251,28 @@ fn finish_function(module: &mut JITModule, ctx: &mut Context, id: FuncId) -> Res
     })?;
     module.clear_context(ctx);
     Ok(())
+}
+
+/// Declares and defines in `module` the `preserve_all` helper ([`helper_signature`]) that calls
+/// the library on each lane of its argument for `kind`'s out-of-range arguments
+/// ([`PairKind::fallback_symbol`]), if the kind has one. The two-lane code calls it from its cold
+/// path instead of the library itself: a call that clobbers no register costs the usual path no
+/// spills (System V keeps no float register across a library call, so every value live across
+/// the cold call would be spilled where it is defined, on the usual path too).
+pub(crate) fn define_fallback_helper(
+    module: &mut JITModule,
+    ctx: &mut Context,
+    fctx: &mut FunctionBuilderContext,
+    kind: PairKind,
+    fma: bool,
+) -> Result<Option<(&'static str, FuncId)>> {
+    match (kind.fallback(), kind.fallback_symbol()) {
+        (Some(c), Some(name)) => {
+            let id = helper_function(module, ctx, fctx, name, fma, None, |e, x| e.call(c, &[x]))?;
+            Ok(Some((name, id)))
+        }
+        _ => Ok(None),
+    }
 }
 
 /// Defines one helper with [`helper_signature`] whose body `body` emits on two lanes.
@@ -577,7 +603,18 @@ impl<'b> Emitter<'_, 'b, '_> {
                     .map(|k| self.b.ins().load(types::F64X2, flags, out, 16 * k as i32))
                     .collect()
             }
-            None => self.call(c, &[x])?,
+            None => match (self.lanes, fallback_helper_symbol(c)) {
+                (Lanes::Two, Some(name)) => {
+                    let r = self.callee(Callee::Helper(name))?;
+                    let out = self.helper_out();
+                    self.b.ins().call(r, &[x, out]);
+                    let flags = MemFlagsData::trusted();
+                    (0..inline.len())
+                        .map(|k| self.b.ins().load(types::F64X2, flags, out, 16 * k as i32))
+                        .collect()
+                }
+                _ => self.call(c, &[x])?,
+            },
         };
         let mut slow_args = Vec::with_capacity(inline.len());
         for (&r, &v) in called.iter().zip(inline) {

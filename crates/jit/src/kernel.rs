@@ -14,7 +14,10 @@ use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{FuncId, Module, default_libcall_names};
 use sinew_sym::Arena;
 
-use crate::codegen::{Lanes, Mode, PairKind, Plan, codegen_err, define, define_pair_helper, plan};
+use crate::codegen::{
+    Lanes, Mode, PairKind, Plan, codegen_err, define, define_fallback_helper, define_pair_helper,
+    plan,
+};
 use crate::error::{JitError, Result};
 use crate::evaluator::{Evaluator, EvaluatorX2, write_constants};
 use crate::interp::check_arrays;
@@ -210,6 +213,39 @@ fn compile_pair_helpers(kind: PairKind) -> Result<Vec<(&'static str, usize)>> {
     Ok(helpers)
 }
 
+/// The symbol and address of the `preserve_all` helper that calls the library per lane for
+/// `kind`'s out-of-range arguments (`sin`/`cos` of huge ones), if the kind has one: the cold path
+/// of every two-lane `sin`/`cos`/`sincos` calls it ([`define_fallback_helper`]). Compiled once per
+/// process on first use and never freed.
+fn fallback_helper(kind: PairKind) -> Result<Option<(&'static str, usize)>> {
+    type Helper = OnceLock<std::result::Result<Option<(&'static str, usize)>, String>>;
+    static HELPERS: [Helper; PairKind::ALL.len()] = [const { OnceLock::new() }; 7];
+    let k = PairKind::ALL.iter().position(|&p| p == kind).unwrap_or(0);
+    HELPERS[k]
+        .get_or_init(|| {
+            let compile = || -> Result<Option<(&'static str, usize)>> {
+                let isa = isa(cfg!(debug_assertions))?;
+                let fma = has_fma(&isa);
+                let mut module = JITModule::new(math_builder(isa));
+                let mut ctx = module.make_context();
+                let mut fctx = FunctionBuilderContext::new();
+                let Some((name, id)) =
+                    define_fallback_helper(&mut module, &mut ctx, &mut fctx, kind, fma)?
+                else {
+                    return Ok(None);
+                };
+                module.finalize_definitions().map_err(codegen_err)?;
+                let p = module.get_finalized_function(id) as usize;
+                // Never freed: kernels compiled later call into this module's code.
+                std::mem::forget(module);
+                Ok(Some((name, p)))
+            };
+            compile().map_err(|e| e.to_string())
+        })
+        .clone()
+        .map_err(JitError::Codegen)
+}
+
 impl Kernel {
     /// Lowers `spec` (default [`LowerOptions`](crate::LowerOptions)) and compiles it (default
     /// [`CompileOptions`]).
@@ -222,6 +258,18 @@ impl Kernel {
         let isa = isa(options.verifier)?;
         let fma = has_fma(&isa);
         let mut jb = math_builder(isa);
+        // Two-lane `sin`/`cos`/`sincos` (the x2 variant's, and paired ones inline) call a
+        // register-preserving helper for huge arguments.
+        let mut kinds: Vec<PairKind> = PairKind::in_function(&ir.prelude)
+            .chain(PairKind::in_function(&ir.main))
+            .collect();
+        kinds.sort_by_key(|k| PairKind::ALL.iter().position(|p| p == k));
+        kinds.dedup();
+        for &kind in &kinds {
+            if let Some((name, p)) = fallback_helper(kind)? {
+                jb.symbol(name, p as *const u8);
+            }
+        }
         if options.pair_calls && !options.inline_math {
             let mut kinds: Vec<PairKind> = PairKind::in_function(&ir.prelude)
                 .chain(PairKind::in_function(&ir.main))
