@@ -100,6 +100,23 @@ impl Vm<'_, '_> {
         self.b.ins().vconst(ty, h)
     }
 
+    /// `|a|`: the sign bit cleared with a constant-pool mask, one load and an `and` (Cranelift's
+    /// own `fabs` builds its mask in two instructions: `movabs`+`movq`, or all-ones and a shift).
+    pub(crate) fn abs(&mut self, a: V) -> V {
+        let m = self.mask(!(1u64 << 63));
+        self.b.ins().band(a, m)
+    }
+
+    /// A float whose bits are `bits` in every lane, loaded from the constant pool (one lane: lane
+    /// 0 of the 128-bit pool entry, still one load).
+    fn mask(&mut self, bits: u64) -> V {
+        let v = self.vconst(types::F64X2, bits);
+        match self.lanes {
+            Lanes::One => self.b.ins().extractlane(v, 0),
+            Lanes::Two => v,
+        }
+    }
+
     fn bits(&mut self, x: V) -> V {
         let t = self.ity();
         self.b.ins().bitcast(t, MemFlagsData::new(), x)
@@ -519,7 +536,7 @@ impl Vm<'_, '_> {
     /// `asinh(±0) = ±0`, `asinh(±∞) = ±∞`, NaN → NaN.
     pub(crate) fn asinh(&mut self, x: V) -> V {
         const BIG: f64 = 268_435_456.0; // 2^28
-        let ax = self.b.ins().fabs(x);
+        let ax = self.abs(x);
         let big = self.cmpc(FloatCC::GreaterThan, ax, BIG);
         let x2 = self.mul(ax, ax);
         let r = self.addc(x2, 1.0);
@@ -531,12 +548,27 @@ impl Vm<'_, '_> {
         let um1 = self.addc(u, -1.0);
         let lost = self.sub(t, um1);
         let c = self.div(lost, u);
-        let ln2 = self.c(std::f64::consts::LN_2);
-        // Beyond 2^28 the small-argument terms may be ∞ or NaN; only the selected ones are used.
-        let arg = self.sel(big, ax, u);
-        let corr = self.sel(big, ln2, c);
-        let l = self.log(arg);
-        let y = self.add(l, corr);
+        // Beyond 2^28 the small-argument terms may be ∞ or NaN: there (rarely, a cold path on two
+        // lanes) ln|x| + ln 2 instead.
+        let y = match self.lanes {
+            Lanes::One => {
+                let ln2 = self.c(std::f64::consts::LN_2);
+                let arg = self.sel(big, ax, u);
+                let corr = self.sel(big, ln2, c);
+                let l = self.log(arg);
+                self.add(l, corr)
+            }
+            Lanes::Two => {
+                let l = self.log(u);
+                let small = self.add(l, c);
+                self.rare_path(&[big], small, |vm| {
+                    let ln2 = vm.c(std::f64::consts::LN_2);
+                    let lx = vm.log(ax);
+                    let large = vm.add(lx, ln2);
+                    vm.blend(big, large, small)
+                })
+            }
+        };
         // copysign(y, x): y ≥ 0.
         let yb = self.bits(y);
         let xb = self.bits(x);
@@ -600,8 +632,8 @@ impl Vm<'_, '_> {
         let y0f = self.sub(r1, w1);
         let d = self.sub(r1, y0f);
         let y1f = self.sub(d, w1);
-        let ay = self.b.ins().fabs(y0f);
-        let ax = self.b.ins().fabs(x);
+        let ay = self.abs(y0f);
+        let ax = self.abs(x);
         let lim = self.mulc(ax, CANCEL);
         let cancel = self.b.ins().fcmp(FloatCC::LessThan, ay, lim);
         let any = self.any(cancel);
@@ -692,7 +724,7 @@ impl Vm<'_, '_> {
         // sin(±0) = ±0 exactly (the sign of zero survives no arithmetic above reliably).
         let is_zero = self.cmpc(FloatCC::Equal, x, 0.0);
         let s = self.sel_rare(is_zero, x, s);
-        let ax = self.b.ins().fabs(x);
+        let ax = self.abs(x);
         let big = self.cmpc(FloatCC::GreaterThan, ax, TRIG_INLINE_MAX);
         (s, c, big)
     }
@@ -725,7 +757,7 @@ impl Vm<'_, '_> {
             2.235_488_390_601_005_845_83e3,
             4.844_063_053_251_254_860_48e3,
         ];
-        let ax = self.b.ins().fabs(x);
+        let ax = self.abs(x);
         let large = self.cmpc(FloatCC::GreaterThanOrEqual, ax, 0.625);
         let two_ax = self.add(ax, ax);
         let e = self.exp(two_ax);
@@ -738,14 +770,19 @@ impl Vm<'_, '_> {
         // One division for both branches: 2/(e+1) (large) or x·z·P/Q (small). (The small branch
         // thus rounds x·z·P before dividing by Q, where Cephes divides P/Q first; measured within
         // the same bound.)
+        // y = a + b·frac: 1 - frac (large) or x + frac (small), both exact as one fma (b = ∓1),
+        // so one select of the four operands serves both steps.
         let two = self.c(2.0);
-        let nd = self.sel_many(large, &[(two, xzp), (e1, qq)], false);
-        let (num, den) = (nd[0], nd[1]);
-        let frac = self.div(num, den);
         let one = self.c(1.0);
-        let big = self.sub(one, frac);
-        let small = self.add(x, frac);
-        let y = self.sel(large, big, small);
+        let minus_one = self.c(-1.0);
+        let one_b = self.c(1.0);
+        let ops = self.sel_many(
+            large,
+            &[(two, xzp), (e1, qq), (one, x), (minus_one, one_b)],
+            false,
+        );
+        let frac = self.div(ops[0], ops[1]);
+        let y = self.mla(ops[3], frac, ops[2]);
         // x's sign on y: `big ≥ 0`, and `small` already has it (|frac| < |x|) but for x = -0,
         // where it is +0; or-ing the sign bit in gives -0 there and changes nothing else.
         let yb = self.bits(y);
