@@ -26,7 +26,7 @@ use std::ops::Range;
 use sinew_sym::{Cmp, FxHashMap};
 
 use crate::error::{JitError, Result};
-use crate::ir::{F64, Function, Inst};
+use crate::ir::{F64, Function, Inst, Value};
 use crate::math;
 use crate::op::{BinaryOp, MathFn, UnaryOp};
 use crate::passes::{partner, use_counts};
@@ -175,6 +175,11 @@ impl PairKind {
             PairKind::Call(_) => None,
         }
     }
+}
+
+/// True for the constant `+0.0` (all bits zero).
+fn is_plus_zero(inst: &Inst) -> bool {
+    matches!(inst, Inst::Const(F64(z)) if z.to_bits() == 0)
 }
 
 /// The symbol of the `preserve_all` helper ([`define_fallback_helper`]) that calls library
@@ -856,8 +861,9 @@ impl<'b> Emitter<'_, 'b, '_> {
                 Inst::Unary(op, _) => {
                     let a = args[0];
                     match op {
+                        // `fneg` stays: the backend folds one feeding an `fma` into `vfnmadd`.
                         UnaryOp::Neg => self.b.ins().fneg(a),
-                        UnaryOp::Abs => self.b.ins().fabs(a),
+                        UnaryOp::Abs => self.vm().abs(a),
                         UnaryOp::Sqrt => self.b.ins().sqrt(a),
                         UnaryOp::Sign => {
                             let zero = self.constant(0.0);
@@ -934,7 +940,28 @@ impl<'b> Emitter<'_, 'b, '_> {
                 Inst::CosOf(_) => unreachable!("cos.of follows its sincos"),
                 Inst::Select { cmp, .. } => {
                     let cond = self.b.ins().fcmp(cc(cmp), args[0], args[1]);
-                    self.choose(cond, args[2], args[3])
+                    // Two lanes, an arm +0.0 (all bits zero): the other arm and-ed with the lane
+                    // mask (or its complement), no branch (the rhs kernel's pivot verdict and the
+                    // force-length curves' `max(·, 0)`-like selects).
+                    let mut ops = [Value(0); 4];
+                    let mut k = 0;
+                    f.insts[i].for_each_arg(|a| {
+                        ops[k] = a;
+                        k += 1;
+                    });
+                    let zero = |v: Value| is_plus_zero(&f.insts[v.index()]);
+                    let (then_zero, else_zero) = (zero(ops[2]), zero(ops[3]));
+                    if self.lanes == Lanes::Two && (then_zero || else_zero) {
+                        let flags = MemFlagsData::new();
+                        let m = self.b.ins().bitcast(types::F64X2, flags, cond);
+                        if else_zero {
+                            self.b.ins().band(m, args[2])
+                        } else {
+                            self.b.ins().band_not(args[3], m)
+                        }
+                    } else {
+                        self.choose(cond, args[2], args[3])
+                    }
                 }
             };
             self.define_value(

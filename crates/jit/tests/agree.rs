@@ -569,6 +569,10 @@ fn x2_lanes_at_special_values_match_scalar_inline_in_every_lane_combination() {
         a.select(Cmp::Lt, x, y, a.int(1), a.int(2)),
         a.select(Cmp::Ge, x, y, a.exp(y), a.log(x)),
         a.select(Cmp::Le, a.tanh(x), y, a.sin(x), a.cos(y)),
+        // a +0.0 arm: two lanes and the other arm with the lane mask, no branch
+        a.select(Cmp::Gt, x, y, a.mul(x, y), a.int(0)),
+        a.select(Cmp::Lt, x, y, a.int(0), a.neg(y)),
+        a.select(Cmp::Ge, x, a.int(0), a.int(1), a.int(0)),
         a.sign(x),
     ]);
     let spec = at.spec(&roots);
