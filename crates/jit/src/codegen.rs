@@ -938,19 +938,18 @@ impl<'b> Emitter<'_, 'b, '_> {
                     r[1]
                 }
                 Inst::CosOf(_) => unreachable!("cos.of follows its sincos"),
-                Inst::Select { cmp, .. } => {
+                Inst::Select {
+                    cmp,
+                    then,
+                    otherwise,
+                    ..
+                } => {
                     let cond = self.b.ins().fcmp(cc(cmp), args[0], args[1]);
                     // Two lanes, an arm +0.0 (all bits zero): the other arm and-ed with the lane
                     // mask (or its complement), no branch (the rhs kernel's pivot verdict and the
                     // force-length curves' `max(·, 0)`-like selects).
-                    let mut ops = [Value(0); 4];
-                    let mut k = 0;
-                    f.insts[i].for_each_arg(|a| {
-                        ops[k] = a;
-                        k += 1;
-                    });
                     let zero = |v: Value| is_plus_zero(&f.insts[v.index()]);
-                    let (then_zero, else_zero) = (zero(ops[2]), zero(ops[3]));
+                    let (then_zero, else_zero) = (zero(then), zero(otherwise));
                     if self.lanes == Lanes::Two && (then_zero || else_zero) {
                         let flags = MemFlagsData::new();
                         let m = self.b.ins().bitcast(types::F64X2, flags, cond);

@@ -7,6 +7,7 @@
 use std::ptr;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
+use cranelift_codegen::Context;
 use cranelift_codegen::isa::OwnedTargetIsa;
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::FunctionBuilderContext;
@@ -197,20 +198,7 @@ fn pair_helpers(kind: PairKind) -> Result<&'static [(&'static str, usize)]> {
 /// Compiles `kind`'s helpers into a module of their own, which it leaks (the helpers serve every
 /// kernel of the process).
 fn compile_pair_helpers(kind: PairKind) -> Result<Vec<(&'static str, usize)>> {
-    let isa = isa(cfg!(debug_assertions))?;
-    let fma = has_fma(&isa);
-    let mut module = JITModule::new(math_builder(isa));
-    let mut ctx = module.make_context();
-    let mut fctx = FunctionBuilderContext::new();
-    let ids = define_pair_helper(&mut module, &mut ctx, &mut fctx, kind, fma)?;
-    module.finalize_definitions().map_err(codegen_err)?;
-    let helpers = ids
-        .iter()
-        .map(|&(name, id)| (name, module.get_finalized_function(id) as usize))
-        .collect();
-    // Never freed: kernels compiled later call into this module's code.
-    std::mem::forget(module);
-    Ok(helpers)
+    compile_helpers(|module, ctx, fctx, fma| define_pair_helper(module, ctx, fctx, kind, fma))
 }
 
 /// The symbol and address of the `preserve_all` helper that calls the library per lane for
@@ -223,27 +211,42 @@ fn fallback_helper(kind: PairKind) -> Result<Option<(&'static str, usize)>> {
     let k = PairKind::ALL.iter().position(|&p| p == kind).unwrap_or(0);
     HELPERS[k]
         .get_or_init(|| {
-            let compile = || -> Result<Option<(&'static str, usize)>> {
-                let isa = isa(cfg!(debug_assertions))?;
-                let fma = has_fma(&isa);
-                let mut module = JITModule::new(math_builder(isa));
-                let mut ctx = module.make_context();
-                let mut fctx = FunctionBuilderContext::new();
-                let Some((name, id)) =
-                    define_fallback_helper(&mut module, &mut ctx, &mut fctx, kind, fma)?
-                else {
-                    return Ok(None);
-                };
-                module.finalize_definitions().map_err(codegen_err)?;
-                let p = module.get_finalized_function(id) as usize;
-                // Never freed: kernels compiled later call into this module's code.
-                std::mem::forget(module);
-                Ok(Some((name, p)))
-            };
-            compile().map_err(|e| e.to_string())
+            compile_helpers(|module, ctx, fctx, fma| {
+                Ok(define_fallback_helper(module, ctx, fctx, kind, fma)?
+                    .into_iter()
+                    .collect())
+            })
+            .map(|helpers| helpers.first().copied())
+            .map_err(|e| e.to_string())
         })
         .clone()
         .map_err(JitError::Codegen)
+}
+
+/// Compiles the helpers `define` declares into a module of their own and leaks it (kernels
+/// compiled later call into its code): their symbols and addresses.
+fn compile_helpers(
+    define: impl FnOnce(
+        &mut JITModule,
+        &mut Context,
+        &mut FunctionBuilderContext,
+        bool,
+    ) -> Result<Vec<(&'static str, FuncId)>>,
+) -> Result<Vec<(&'static str, usize)>> {
+    let isa = isa(cfg!(debug_assertions))?;
+    let fma = has_fma(&isa);
+    let mut module = JITModule::new(math_builder(isa));
+    let mut ctx = module.make_context();
+    let mut fctx = FunctionBuilderContext::new();
+    let ids = define(&mut module, &mut ctx, &mut fctx, fma)?;
+    module.finalize_definitions().map_err(codegen_err)?;
+    let helpers = ids
+        .iter()
+        .map(|&(name, id)| (name, module.get_finalized_function(id) as usize))
+        .collect();
+    // Never freed: kernels compiled later call into this module's code.
+    std::mem::forget(module);
+    Ok(helpers)
 }
 
 impl Kernel {
@@ -258,24 +261,19 @@ impl Kernel {
         let isa = isa(options.verifier)?;
         let fma = has_fma(&isa);
         let mut jb = math_builder(isa);
-        // Two-lane `sin`/`cos`/`sincos` (the x2 variant's, and paired ones inline) call a
-        // register-preserving helper for huge arguments.
         let mut kinds: Vec<PairKind> = PairKind::in_function(&ir.prelude)
             .chain(PairKind::in_function(&ir.main))
             .collect();
         kinds.sort_by_key(|k| PairKind::ALL.iter().position(|p| p == k));
         kinds.dedup();
+        // Two-lane `sin`/`cos`/`sincos` (the x2 variant's, and paired ones inline) call a
+        // register-preserving helper for huge arguments.
         for &kind in &kinds {
             if let Some((name, p)) = fallback_helper(kind)? {
                 jb.symbol(name, p as *const u8);
             }
         }
         if options.pair_calls && !options.inline_math {
-            let mut kinds: Vec<PairKind> = PairKind::in_function(&ir.prelude)
-                .chain(PairKind::in_function(&ir.main))
-                .collect();
-            kinds.sort_by_key(|k| PairKind::ALL.iter().position(|p| p == k));
-            kinds.dedup();
             for kind in kinds {
                 if kind.uses_helper() && !options.inline_pairs {
                     for &(name, p) in pair_helpers(kind)? {
