@@ -600,7 +600,16 @@ impl<'b> Emitter<'_, 'b, '_> {
         self.b.set_cold_block(slow);
         self.b.switch_to_block(slow);
         self.b.seal_block(slow);
-        let called = match self.fallback {
+        // A register-preserving helper when there is one: a two-lane helper's own fallback, or
+        // in a kernel on two lanes the per-lane library helper ([`fallback_helper_symbol`]).
+        let helper = match (self.fallback, self.lanes, fallback_helper_symbol(c)) {
+            (Some(h), ..) => Some(h),
+            (None, Lanes::Two, Some(name)) => {
+                Some((self.callee(Callee::Helper(name))?, self.helper_out()))
+            }
+            _ => None,
+        };
+        let called = match helper {
             Some((r, out)) => {
                 self.b.ins().call(r, &[x, out]);
                 let flags = MemFlagsData::trusted();
@@ -608,18 +617,7 @@ impl<'b> Emitter<'_, 'b, '_> {
                     .map(|k| self.b.ins().load(types::F64X2, flags, out, 16 * k as i32))
                     .collect()
             }
-            None => match (self.lanes, fallback_helper_symbol(c)) {
-                (Lanes::Two, Some(name)) => {
-                    let r = self.callee(Callee::Helper(name))?;
-                    let out = self.helper_out();
-                    self.b.ins().call(r, &[x, out]);
-                    let flags = MemFlagsData::trusted();
-                    (0..inline.len())
-                        .map(|k| self.b.ins().load(types::F64X2, flags, out, 16 * k as i32))
-                        .collect()
-                }
-                _ => self.call(c, &[x])?,
-            },
+            None => self.call(c, &[x])?,
         };
         let mut slow_args = Vec::with_capacity(inline.len());
         for (&r, &v) in called.iter().zip(inline) {
@@ -850,8 +848,7 @@ impl<'b> Emitter<'_, 'b, '_> {
                 // from the pool into a register (one instruction) instead of built in a
                 // general register and moved over (`movabs` + `movq`, Cranelift's `f64const`).
                 Inst::Const(F64(x)) if self.lanes == Lanes::One && plan.uses[i] > 1 => {
-                    let v = self.vm().vconst(types::F64X2, x.to_bits());
-                    self.b.ins().extractlane(v, 0)
+                    self.vm().pooled(x.to_bits())
                 }
                 Inst::Const(F64(x)) => self.constant(x),
                 Inst::Load { array, index } => {

@@ -91,7 +91,7 @@ impl Vm<'_, '_> {
     /// x86-64 backend of Cranelift 0.135 does not fold a `vconst` into the user's memory operand
     /// (nor a `load` whose value feeds, even indirectly, a value used twice), so each use costs
     /// one load instruction; a table of constants behind one base pointer measured no better.
-    pub(crate) fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
+    fn vconst(&mut self, ty: Type, lane_bits: u64) -> V {
         let mut bytes = lane_bits.to_le_bytes().to_vec();
         bytes.extend_from_slice(&lane_bits.to_le_bytes());
         let pool = &mut self.b.func.dfg.constants;
@@ -103,13 +103,13 @@ impl Vm<'_, '_> {
     /// `|a|`: the sign bit cleared with a constant-pool mask, one load and an `and` (Cranelift's
     /// own `fabs` builds its mask in two instructions: `movabs`+`movq`, or all-ones and a shift).
     pub(crate) fn abs(&mut self, a: V) -> V {
-        let m = self.mask(!(1u64 << 63));
+        let m = self.pooled(!(1u64 << 63));
         self.b.ins().band(a, m)
     }
 
     /// A float whose bits are `bits` in every lane, loaded from the constant pool (one lane: lane
-    /// 0 of the 128-bit pool entry, still one load).
-    fn mask(&mut self, bits: u64) -> V {
+    /// 0 of the 128-bit pool entry, still one load, where `f64const` is `movabs` + `movq`).
+    pub(crate) fn pooled(&mut self, bits: u64) -> V {
         let v = self.vconst(types::F64X2, bits);
         match self.lanes {
             Lanes::One => self.b.ins().extractlane(v, 0),
