@@ -43,6 +43,7 @@ pub mod tutorial;
 pub use compile::{BuildOptions, CompiledModel, RhsChecks};
 pub use diagnose::{Diagnosis, FailingPoint, diagnose, explain_failure, locate_nonfinite};
 pub use error::Error;
+pub use import::{InputSchedule, Scenario};
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};
 pub use native::ModelParts;

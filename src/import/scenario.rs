@@ -77,6 +77,26 @@ impl InputSchedule {
         }
     }
 
+    /// Inputs `values[i]` between the break times `breaks` (see the type's docs); checked by
+    /// [`InputSchedule::validate`].
+    pub fn piecewise_constant(breaks: Vec<f64>, values: Vec<Vec<f64>>) -> InputSchedule {
+        InputSchedule {
+            kind: Self::PIECEWISE_CONSTANT.to_owned(),
+            breaks,
+            values,
+        }
+    }
+
+    /// The break times.
+    pub fn breaks(&self) -> &[f64] {
+        &self.breaks
+    }
+
+    /// The input vectors, one per segment.
+    pub fn values(&self) -> &[Vec<f64>] {
+        &self.values
+    }
+
     /// Index of the constant segment that holds at `t` (number of breaks `<= t`).
     pub fn segment(&self, t: f64) -> usize {
         self.breaks.partition_point(|&b| b <= t)
