@@ -1,15 +1,11 @@
-//! Cranelift code generation for one IR [`Function`], scalar or two-lane (`f64x2`).
+//! Emission: Cranelift code for one chunk of an IR [`Function`] (planned by `chunk.rs`), scalar or
+//! two-lane (`f64x2`), and the bodies of the two-lane helpers (`helpers.rs` compiles them).
 //!
 //! Generated signature (the platform C convention): `fn(inputs: *const *const f64,
 //! outputs: *const *mut f64, scratch: *mut f64)`. `inputs[i]` points at input array `i`,
 //! `outputs[j]` at output array `j`. In the two-lane variant element `k` of every array is the pair
-//! at `[2k, 2k + 1]` (lane 0, lane 1), so an array of `n` elements holds `2n` doubles.
-//!
-//! A large function is split into *chunks* of consecutive instructions, each its own machine
-//! function, called in order with the same arguments: register allocation is superlinear in
-//! function size, and chunks keep a 10⁵-operation kernel within the compile budget. A value
-//! computed in one chunk and used in a later one goes through `scratch` (its slot, one element
-//! wide); constants and loads are simply repeated in each chunk that uses them.
+//! at `[2k, 2k + 1]` (lane 0, lane 1), so an array of `n` elements holds `2n` doubles. A value
+//! used in a later chunk than its own goes through `scratch` ([`Plan`]).
 
 use cranelift_codegen::Context;
 use cranelift_codegen::ir::condcodes::FloatCC;
@@ -17,7 +13,6 @@ use cranelift_codegen::ir::{
     AbiParam, BlockArg, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlot, StackSlotData,
     StackSlotKind, Type, UserFuncName, types,
 };
-use cranelift_codegen::isa::CallConv;
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
 use cranelift_module::{FuncId, Linkage, Module};
@@ -25,19 +20,17 @@ use std::ops::Range;
 
 use sinew_sym::{Cmp, FxHashMap};
 
+use crate::callee::{
+    Callee, HELPER_OUT, PairKind, fallback_helper_symbol, has_inline, helper_signature,
+};
+use crate::chunk::Plan;
 use crate::error::{JitError, Result};
 use crate::ir::{F64, Function, Inst, Value};
+use crate::lanes::Lanes;
 use crate::math;
 use crate::op::{BinaryOp, MathFn, UnaryOp};
-use crate::passes::{partner, use_counts};
+use crate::passes::partner;
 use crate::vmath::Vm;
-
-/// Scalar or two lanes at once.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Lanes {
-    One,
-    Two,
-}
 
 /// How one machine function is generated: lane count, and whether `exp`, `log`, `sin`, `cos`,
 /// `sincos`, `tanh` and `asinh` are emitted inline ([`crate::vmath`]) rather than called.
@@ -54,182 +47,14 @@ pub(crate) struct Mode {
     pub(crate) inline_pairs: bool,
 }
 
-/// True for the functions [`crate::vmath`] implements inline.
-pub(crate) fn has_inline(f: MathFn) -> bool {
-    matches!(
-        f,
-        MathFn::Exp | MathFn::Log | MathFn::Sin | MathFn::Cos | MathFn::Tanh | MathFn::Asinh
-    )
-}
-
+/// A Cranelift or module failure as the crate's error.
 pub(crate) fn codegen_err(e: impl std::fmt::Display) -> JitError {
     JitError::Codegen(e.to_string())
-}
-
-/// Which imported function a call goes to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-enum Callee {
-    One(&'static str),
-    Two(&'static str),
-    SinCos,
-    /// A two-lane helper of paired calls ([`PairKind::symbol`], [`PairKind::fallback_symbol`]).
-    Helper(&'static str),
-}
-
-/// A kind of call the scalar code generator evaluates two at a time
-/// ([`pair_key`](crate::passes::pair_key)): an `exp`, `log`, `tanh`, `asinh`, `sin` or `cos`, or a
-/// `sincos`. A pair is one two-lane evaluation of [`crate::vmath`]'s code, emitted inline
-/// ([`PairKind::inline`]) or in an out-of-line helper the kernel calls ([`define_pair_helper`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub(crate) enum PairKind {
-    Call(MathFn),
-    SinCos,
-}
-
-impl PairKind {
-    /// Every kind, in [`pair_key`](crate::passes::pair_key) order.
-    pub(crate) const ALL: [PairKind; 7] = [
-        PairKind::Call(MathFn::Exp),
-        PairKind::Call(MathFn::Log),
-        PairKind::Call(MathFn::Tanh),
-        PairKind::Call(MathFn::Sin),
-        PairKind::Call(MathFn::Cos),
-        PairKind::SinCos,
-        PairKind::Call(MathFn::Asinh),
-    ];
-
-    /// The kind of a pairable instruction.
-    fn of(inst: Inst) -> Option<PairKind> {
-        match inst {
-            Inst::Call(g, _) if has_inline(g) => Some(PairKind::Call(g)),
-            Inst::SinCos(_) => Some(PairKind::SinCos),
-            _ => None,
-        }
-    }
-
-    /// True for the kinds a kernel evaluates inline rather than by calling the helper: `exp`,
-    /// `log` and `tanh`. Measured on the tutorial `(M, F)` kernel (4 `exp` pairs, 2 `sincos`, 1
-    /// `log`, 1 `tanh`), an earlier build with Cranelift's `speed` level (interleaved minima
-    /// against SymPy's C): every kind inline 0.807×, `exp` and `log` inline 0.821×, `exp` only
-    /// 0.830×, none 0.854×; Cranelift time about 4.4, 3.6, 3.4 and 2.6 ms. With `opt_level =
-    /// none` (see `kernel.rs`) and callgrind per evaluation: `exp`+`log` 1708 instructions,
-    /// `tanh` also 1678 (+0.27 ms of Cranelift), `sincos` also 1639 (+1.0 ms more, which would
-    /// take the kernel's lower + compile to the 5 ms budget). `sincos` and `asinh` stay helpers.
-    /// No inline kind has a library fallback (`sin`/`cos` of huge arguments); one that had would
-    /// call the library from its cold path directly, as the two-lane kernels do.
-    fn inline(self) -> bool {
-        matches!(
-            self,
-            PairKind::Call(MathFn::Exp | MathFn::Log | MathFn::Tanh)
-        )
-    }
-
-    /// The kind of every pairable instruction of `f` (with repeats).
-    pub(crate) fn in_function(f: &Function) -> impl Iterator<Item = PairKind> + '_ {
-        f.insts.iter().filter_map(|&i| PairKind::of(i))
-    }
-
-    /// Whether kernels call this kind's helper (else its code is inline).
-    pub(crate) fn uses_helper(self) -> bool {
-        !self.inline()
-    }
-
-    /// The symbol the kernels import the helper under.
-    pub(crate) fn symbol(self) -> &'static str {
-        match self {
-            PairKind::Call(MathFn::Exp) => "sinew_pair_exp",
-            PairKind::Call(MathFn::Log) => "sinew_pair_log",
-            PairKind::Call(MathFn::Tanh) => "sinew_pair_tanh",
-            PairKind::Call(MathFn::Sin) => "sinew_pair_sin",
-            PairKind::Call(MathFn::Cos) => "sinew_pair_cos",
-            PairKind::Call(MathFn::Asinh) => "sinew_pair_asinh",
-            PairKind::Call(_) => "sinew_pair_none",
-            PairKind::SinCos => "sinew_pair_sincos",
-        }
-    }
-
-    /// The symbol of the helper that calls the library on each lane (for arguments out of the
-    /// inline range), if the kind has one.
-    fn fallback_symbol(self) -> Option<&'static str> {
-        match self {
-            PairKind::Call(MathFn::Sin) => Some("sinew_pair_sin_fallback"),
-            PairKind::Call(MathFn::Cos) => Some("sinew_pair_cos_fallback"),
-            PairKind::SinCos => Some("sinew_pair_sincos_fallback"),
-            PairKind::Call(_) => None,
-        }
-    }
-
-    /// Number of results (two for `sincos`: sine, cosine).
-    fn results(self) -> usize {
-        match self {
-            PairKind::SinCos => 2,
-            PairKind::Call(_) => 1,
-        }
-    }
-
-    /// The library function called for lanes out of the inline range, if any.
-    fn fallback(self) -> Option<Callee> {
-        match self {
-            PairKind::Call(g @ (MathFn::Sin | MathFn::Cos)) => Some(Callee::One(math::symbol(g))),
-            PairKind::SinCos => Some(Callee::SinCos),
-            PairKind::Call(_) => None,
-        }
-    }
 }
 
 /// True for the constant `+0.0` (all bits zero).
 fn is_plus_zero(inst: &Inst) -> bool {
     matches!(inst, Inst::Const(F64(z)) if z.to_bits() == 0)
-}
-
-/// The symbol of the `preserve_all` helper ([`define_fallback_helper`]) that calls library
-/// function `c` per lane, if there is one (kernels import it, see `kernel.rs`).
-fn fallback_helper_symbol(c: Callee) -> Option<&'static str> {
-    PairKind::ALL
-        .iter()
-        .find(|k| k.fallback() == Some(c))
-        .and_then(|k| k.fallback_symbol())
-}
-
-/// The signature of a two-lane helper, `fn(x: f64x2, out: *mut f64x2)` under the `preserve_all`
-/// convention: the helper saves every register it writes, so a call clobbers nothing and the
-/// caller keeps its values in registers across it. The results go to `out[0..n]` (16 bytes
-/// each), not to registers: Cranelift's `preserve_all` prologue saves and its epilogue restores
-/// the return registers too, which would undo register results.
-fn helper_signature(module: &JITModule) -> Signature {
-    let mut sig = module.make_signature();
-    sig.call_conv = CallConv::PreserveAll;
-    sig.params.push(AbiParam::new(types::F64X2));
-    sig.params
-        .push(AbiParam::new(module.target_config().pointer_type()));
-    sig
-}
-
-/// Bytes of the result buffer of a helper call (two `f64x2`).
-const HELPER_OUT: u32 = 32;
-
-/// Declares and defines in `module` the two-lane helper of `kind` (named [`PairKind::symbol`]):
-/// the inline two-lane math of [`crate::vmath`] on its argument, exactly what the two-lane kernel
-/// computes inline, as a `preserve_all` function ([`helper_signature`]). Its rare library
-/// fallback (`sin`/`cos` of huge arguments) goes through a second `preserve_all` helper that
-/// calls the library on each lane, so the registers those calls clobber are saved only on that
-/// path, not in the helper's own prologue.
-pub(crate) fn define_pair_helper(
-    module: &mut JITModule,
-    ctx: &mut Context,
-    fctx: &mut FunctionBuilderContext,
-    kind: PairKind,
-    fma: bool,
-) -> Result<Vec<(&'static str, FuncId)>> {
-    let mut ids = Vec::with_capacity(2);
-    let fallback = define_fallback_helper(module, ctx, fctx, kind, fma)?;
-    ids.extend(fallback);
-    let fallback = fallback.map(|(_, id)| id);
-    let id = helper_function(module, ctx, fctx, kind.symbol(), fma, fallback, |e, x| {
-        e.pair_math(kind, x)
-    })?;
-    ids.push((kind.symbol(), id));
-    Ok(ids)
 }
 
 /// Declares the local function `name` with `sig` in `module` and readies `ctx` to build its body.
@@ -258,38 +83,26 @@ fn finish_function(module: &mut JITModule, ctx: &mut Context, id: FuncId) -> Res
     Ok(())
 }
 
-/// Declares and defines in `module` the `preserve_all` helper ([`helper_signature`]) that calls
-/// the library on each lane of its argument for `kind`'s out-of-range arguments
-/// ([`PairKind::fallback_symbol`]), if the kind has one. The two-lane code calls it from its cold
-/// path instead of the library itself: a call that clobbers no register costs the usual path no
-/// spills (System V keeps no float register across a library call, so every value live across
-/// the cold call would be spilled where it is defined, on the usual path too).
-pub(crate) fn define_fallback_helper(
-    module: &mut JITModule,
-    ctx: &mut Context,
-    fctx: &mut FunctionBuilderContext,
-    kind: PairKind,
-    fma: bool,
-) -> Result<Option<(&'static str, FuncId)>> {
-    match (kind.fallback(), kind.fallback_symbol()) {
-        (Some(c), Some(name)) => {
-            let id = helper_function(module, ctx, fctx, name, fma, None, |e, x| e.call(c, &[x]))?;
-            Ok(Some((name, id)))
-        }
-        _ => Ok(None),
-    }
+/// What a two-lane helper ([`helper_signature`]) computes on its argument.
+pub(crate) enum HelperBody {
+    /// The two-lane evaluation of a paired kind ([`Emitter::pair_math`]).
+    Pair(PairKind),
+    /// The library function `c` called on each lane ([`Emitter::call`]).
+    PerLane(Callee),
 }
 
-/// Defines one helper with [`helper_signature`] whose body `body` emits on two lanes.
+/// Declares and defines in `module` the helper `name` with [`helper_signature`], emitting `body`
+/// on two lanes (with the inline math); `fallback` is the `preserve_all` helper its cold path
+/// calls for out-of-range arguments, if any.
 #[allow(clippy::too_many_arguments)]
-fn helper_function(
+pub(crate) fn define_helper(
     module: &mut JITModule,
     ctx: &mut Context,
     fctx: &mut FunctionBuilderContext,
     name: &str,
     fma: bool,
     fallback: Option<FuncId>,
-    body: impl FnOnce(&mut Emitter<'_, '_, '_>, CValue) -> Result<Vec<CValue>>,
+    body: HelperBody,
 ) -> Result<FuncId> {
     let sig = helper_signature(module);
     let id = begin_function(module, ctx, name, sig)?;
@@ -318,7 +131,10 @@ fn helper_function(
             born: FxHashMap::default(),
             remat: usize::MAX,
         };
-        let r = body(&mut e, x)?;
+        let r = match body {
+            HelperBody::Pair(kind) => e.pair_math(kind, x)?,
+            HelperBody::PerLane(c) => e.call(c, &[x])?,
+        };
         for (k, v) in r.into_iter().enumerate() {
             b.ins()
                 .store(MemFlagsData::trusted(), v, out, 16 * k as i32);
@@ -328,64 +144,6 @@ fn helper_function(
     }
     finish_function(module, ctx, id)?;
     Ok(id)
-}
-
-/// How a function is cut into chunks.
-pub(crate) struct Plan {
-    /// Instruction ranges, in order.
-    pub(crate) chunks: Vec<Range<usize>>,
-    /// Scratch slot of each value used outside its chunk.
-    slot: Vec<Option<u32>>,
-    /// Number of scratch slots.
-    pub(crate) scratch_len: usize,
-    /// Whether results that are constants are stored (false for a kernel's main function: its
-    /// evaluators write them once, see [`crate::Kernel::constant_outputs`]).
-    pub(crate) store_constants: bool,
-    /// How often each value is read ([`use_counts`]): a one-lane constant read more than once is
-    /// loaded from the constant pool.
-    uses: Vec<u32>,
-}
-
-/// Cuts `f` into chunks of about `chunk` instructions (never between a `sincos` and its `cos.of`).
-pub(crate) fn plan(f: &Function, chunk: usize) -> Plan {
-    let n = f.insts.len();
-    let mut chunks = Vec::new();
-    let mut start = 0;
-    while start < n {
-        let mut end = (start + chunk.max(1)).min(n);
-        if end < n && matches!(f.insts[end], Inst::CosOf(_)) {
-            end += 1;
-        }
-        chunks.push(start..end);
-        start = end;
-    }
-    if chunks.is_empty() {
-        chunks.push(0..0);
-    }
-    let mut chunk_of = vec![0u32; n];
-    for (c, r) in chunks.iter().enumerate() {
-        chunk_of[r.clone()].fill(c as u32);
-    }
-    let mut slot = vec![None; n];
-    let mut scratch_len = 0u32;
-    for (i, inst) in f.insts.iter().enumerate() {
-        inst.for_each_arg(|a| {
-            let a = a.index();
-            let leaf = matches!(f.insts[a], Inst::Const(_) | Inst::Load { .. });
-            // A projection's operand is its own sincos, always in the same chunk.
-            if !leaf && chunk_of[a] != chunk_of[i] && slot[a].is_none() {
-                slot[a] = Some(scratch_len);
-                scratch_len += 1;
-            }
-        });
-    }
-    Plan {
-        chunks,
-        slot,
-        scratch_len: scratch_len as usize,
-        store_constants: true,
-        uses: use_counts(f),
-    }
 }
 
 /// Declares, defines and returns the id of the machine function computing chunk `c` of `f`.
@@ -467,10 +225,7 @@ type CValue = cranelift_codegen::ir::Value;
 
 impl<'b> Emitter<'_, 'b, '_> {
     fn ty(&self) -> Type {
-        match self.lanes {
-            Lanes::One => types::F64,
-            Lanes::Two => types::F64X2,
-        }
+        self.lanes.float()
     }
 
     fn stride(&self) -> i32 {
@@ -636,7 +391,7 @@ impl<'b> Emitter<'_, 'b, '_> {
     /// One two-lane evaluation of two scalar calls of the kind of `inst`
     /// ([`pair_key`](crate::passes::pair_key)), with arguments `a` and `b`, inline
     /// ([`PairKind::inline`]) or by a call of the kind's `preserve_all` helper
-    /// ([`define_pair_helper`]): the results as `(for a, for b)`, one pair per result
+    /// ([`crate::helpers`]): the results as `(for a, for b)`, one pair per result
     /// (`[sin, cos]` for a `sincos`). The lanes are independent and the helper runs the same
     /// code, so each result is what the two-lane kernel computes for that argument.
     fn paired(&mut self, inst: Inst, a: CValue, b: CValue) -> Result<Vec<(CValue, CValue)>> {
@@ -675,7 +430,7 @@ impl<'b> Emitter<'_, 'b, '_> {
     }
 
     /// The two-lane evaluation of `kind` at `x` (in two-lane mode): the body of its helper
-    /// ([`define_pair_helper`]) and the inline code of a pair ([`PairKind::inline`]), so both
+    /// ([`crate::helpers`]) and the inline code of a pair ([`PairKind::inline`]), so both
     /// compute the same.
     fn pair_math(&mut self, kind: PairKind, x: CValue) -> Result<Vec<CValue>> {
         match kind {

@@ -5,26 +5,24 @@
 //! only `unsafe` boundary: calling compiled code, freeing it, and the evaluators' raw buffers.
 
 use std::ptr;
-use std::sync::{Arc, Mutex, OnceLock, PoisonError};
+use std::sync::{Arc, Mutex, PoisonError};
 
-use cranelift_codegen::Context;
-use cranelift_codegen::isa::OwnedTargetIsa;
-use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::FunctionBuilderContext;
-use cranelift_jit::{JITBuilder, JITModule};
-use cranelift_module::{FuncId, Module, default_libcall_names};
+use cranelift_jit::JITModule;
+use cranelift_module::{FuncId, Module};
 use sinew_sym::Arena;
 
-use crate::codegen::{
-    Lanes, Mode, PairKind, Plan, codegen_err, define, define_fallback_helper, define_pair_helper,
-    plan,
-};
-use crate::error::{JitError, Result};
+use crate::callee::PairKind;
+use crate::chunk::{Plan, plan};
+use crate::codegen::{Mode, codegen_err, define};
+use crate::error::Result;
 use crate::evaluator::{Evaluator, EvaluatorX2, write_constants};
+use crate::helpers::{fallback_helper, pair_helpers};
 use crate::interp::check_arrays;
 use crate::ir::{ArrayDecl, F64, Function, Inst, Ir};
-use crate::math;
+use crate::lanes::Lanes;
 use crate::spec::KernelSpec;
+use crate::target::{has_fma, isa, math_builder};
 
 /// The machine-level signature of every compiled chunk (the platform's C convention):
 /// `inputs[i]` points at the first element of input array `i`, `outputs[j]` at output array `j`,
@@ -131,122 +129,6 @@ impl Drop for Compiled {
             unsafe { module.free_memory() };
         }
     }
-}
-
-/// A JIT builder for `isa` that resolves the math library's symbols ([`math::symbols`]).
-fn math_builder(isa: OwnedTargetIsa) -> JITBuilder {
-    let mut jb = JITBuilder::with_isa(isa, default_libcall_names());
-    for (name, p) in math::symbols() {
-        jb.symbol(name, p);
-    }
-    jb
-}
-
-fn isa(verifier: bool) -> Result<OwnedTargetIsa> {
-    static ISAS: [OnceLock<std::result::Result<OwnedTargetIsa, String>>; 2] =
-        [OnceLock::new(), OnceLock::new()];
-    ISAS[verifier as usize]
-        .get_or_init(|| {
-            let mut fb = settings::builder();
-            let set = |fb: &mut settings::Builder, k: &str, v: &str| {
-                fb.set(k, v).map_err(|e| format!("setting {k}={v}: {e}"))
-            };
-            // `none`: no e-graph pass. The IR arrives with its values computed once, constants
-            // pooled and folded, negations and products fused and the instructions scheduled for
-            // register pressure; the e-graph found nothing to remove and re-placed loads and
-            // constants (live longer, more spills). Measured on the tutorial model (callgrind):
-            // `(M, F)` 1749 -> 1708 instructions per evaluation, its Cranelift time -17%, the
-            // results bit for bit the same.
-            set(&mut fb, "opt_level", "none")?;
-            set(
-                &mut fb,
-                "enable_verifier",
-                if verifier { "true" } else { "false" },
-            )?;
-            set(&mut fb, "use_colocated_libcalls", "false")?;
-            set(&mut fb, "is_pic", "false")?;
-            let builder = cranelift_native::builder().map_err(|e| e.to_string())?;
-            builder
-                .finish(settings::Flags::new(fb))
-                .map_err(|e| e.to_string())
-        })
-        .clone()
-        .map_err(JitError::Codegen)
-}
-
-/// True if the ISA has a fused multiply-add Cranelift emits natively (x86-64 `has_fma`; other
-/// ISAs are treated as not having one, which costs speed, not accuracy).
-fn has_fma(isa: &OwnedTargetIsa) -> bool {
-    isa.isa_flags()
-        .iter()
-        .any(|f| f.name == "has_fma" && f.as_bool() == Some(true))
-}
-
-/// The symbols and addresses of the two-lane helper of `kind` (and of its library fallback, if
-/// it has one) that paired calls go to ([`CompileOptions::pair_calls`]), compiled once per process
-/// on first use and never freed.
-fn pair_helpers(kind: PairKind) -> Result<&'static [(&'static str, usize)]> {
-    type Helpers = OnceLock<std::result::Result<Vec<(&'static str, usize)>, String>>;
-    static HELPERS: [Helpers; PairKind::ALL.len()] = [const { OnceLock::new() }; 7];
-    let k = PairKind::ALL.iter().position(|&p| p == kind).unwrap_or(0);
-    HELPERS[k]
-        .get_or_init(|| compile_pair_helpers(kind).map_err(|e| e.to_string()))
-        .as_deref()
-        .map_err(|e| JitError::Codegen(e.clone()))
-}
-
-/// Compiles `kind`'s helpers into a module of their own, which it leaks (the helpers serve every
-/// kernel of the process).
-fn compile_pair_helpers(kind: PairKind) -> Result<Vec<(&'static str, usize)>> {
-    compile_helpers(|module, ctx, fctx, fma| define_pair_helper(module, ctx, fctx, kind, fma))
-}
-
-/// The symbol and address of the `preserve_all` helper that calls the library per lane for
-/// `kind`'s out-of-range arguments (`sin`/`cos` of huge ones), if the kind has one: the cold path
-/// of every two-lane `sin`/`cos`/`sincos` calls it ([`define_fallback_helper`]). Compiled once per
-/// process on first use and never freed.
-fn fallback_helper(kind: PairKind) -> Result<Option<(&'static str, usize)>> {
-    type Helper = OnceLock<std::result::Result<Option<(&'static str, usize)>, String>>;
-    static HELPERS: [Helper; PairKind::ALL.len()] = [const { OnceLock::new() }; 7];
-    let k = PairKind::ALL.iter().position(|&p| p == kind).unwrap_or(0);
-    HELPERS[k]
-        .get_or_init(|| {
-            compile_helpers(|module, ctx, fctx, fma| {
-                Ok(define_fallback_helper(module, ctx, fctx, kind, fma)?
-                    .into_iter()
-                    .collect())
-            })
-            .map(|helpers| helpers.first().copied())
-            .map_err(|e| e.to_string())
-        })
-        .clone()
-        .map_err(JitError::Codegen)
-}
-
-/// Compiles the helpers `define` declares into a module of their own and leaks it (kernels
-/// compiled later call into its code): their symbols and addresses.
-fn compile_helpers(
-    define: impl FnOnce(
-        &mut JITModule,
-        &mut Context,
-        &mut FunctionBuilderContext,
-        bool,
-    ) -> Result<Vec<(&'static str, FuncId)>>,
-) -> Result<Vec<(&'static str, usize)>> {
-    let isa = isa(cfg!(debug_assertions))?;
-    let fma = has_fma(&isa);
-    let mut module = JITModule::new(math_builder(isa));
-    let mut ctx = module.make_context();
-    let mut fctx = FunctionBuilderContext::new();
-    let ids = define(&mut module, &mut ctx, &mut fctx, fma)?;
-    module.finalize_definitions().map_err(codegen_err)?;
-    let helpers = ids
-        .iter()
-        .map(|&(name, id)| (name, module.get_finalized_function(id) as usize))
-        .collect();
-    // Never freed: kernels compiled later call into this module's code.
-    std::mem::forget(module);
-    Ok(helpers)
 }
 
 impl Kernel {

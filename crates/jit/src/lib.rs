@@ -95,15 +95,19 @@
 
 #[cfg(feature = "c-baseline")]
 pub mod c_baseline;
+mod callee;
+mod chunk;
 mod codegen;
 mod emit_c;
 mod error;
 mod evaluator;
 mod factor;
+mod helpers;
 mod hoist;
 mod interp;
 mod ir;
 mod kernel;
+mod lanes;
 mod lower;
 mod math;
 mod op;
@@ -111,6 +115,7 @@ mod passes;
 mod print;
 mod rewrite;
 mod spec;
+mod target;
 mod vmath;
 
 pub use emit_c::emit_c;

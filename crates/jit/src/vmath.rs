@@ -31,7 +31,7 @@ use cranelift_codegen::ir::{
 };
 use cranelift_frontend::FunctionBuilder;
 
-use crate::codegen::Lanes;
+use crate::lanes::Lanes;
 
 type V = cranelift_codegen::ir::Value;
 
@@ -55,17 +55,11 @@ pub(crate) struct Vm<'x, 'b> {
 
 impl Vm<'_, '_> {
     fn fty(&self) -> Type {
-        match self.lanes {
-            Lanes::One => types::F64,
-            Lanes::Two => types::F64X2,
-        }
+        self.lanes.float()
     }
 
     fn ity(&self) -> Type {
-        match self.lanes {
-            Lanes::One => types::I64,
-            Lanes::Two => types::I64X2,
-        }
+        self.lanes.int()
     }
 
     /// A float constant (a 128-bit constant-pool load for two lanes).
