@@ -22,6 +22,7 @@
 //! singularity test `|pivot| ≤ b·ε·s` and fall back to the numeric solver (whose test, with
 //! `max|M_block| ≤ s`, is never stricter) for the error report.
 
+use sinew_ode::Lu;
 use sinew_sym::{Arena, Cmp, Expr, Func, Node};
 
 use crate::linsolve::MassSolver;
@@ -61,37 +62,23 @@ pub(crate) fn pivot_order(
         .iter()
         .flat_map(|&i| plan.block_cols.iter().map(move |&j| mass[i * n + j]))
         .collect();
-    let mut m = a.eval_many(&entries, value).ok()?;
+    let m = a.eval_many(&entries, value).ok()?;
     if m.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    let mut order: Vec<usize> = (0..b).collect();
-    for k in 0..b {
-        // the first largest candidate, as the tournament and the numeric solver pick it
-        let mut best = k;
-        for r in k + 1..b {
-            if m[r * b + k].abs() > m[best * b + k].abs() {
-                best = r;
-            }
-        }
-        if m[best * b + k] == 0.0 {
-            return None;
-        }
-        if best != k {
-            for c in 0..b {
-                m.swap(k * b + c, best * b + c);
-            }
-            order.swap(k, best);
-        }
-        let inv = 1.0 / m[k * b + k];
-        for r in k + 1..b {
-            let l = m[r * b + k] * inv;
-            for c in k + 1..b {
-                m[r * b + c] -= l * m[k * b + c];
-            }
-        }
-    }
-    Some(order)
+    partial_pivoting_order(&m, b)
+}
+
+/// The rows of the row-major `b × b` matrix `m` that partial pivoting takes as pivots, in order
+/// (the first largest candidate of each column, as the kernel's tournament picks it); `None` at a
+/// zero or non-finite pivot. The ode crate's unblocked elimination at every size, so the choice is
+/// exactly the textbook one (faer's blocked LU, which the numeric solver uses from 64 unknowns,
+/// rounds differently and could break a near tie the other way).
+fn partial_pivoting_order(m: &[f64], b: usize) -> Option<Vec<usize>> {
+    let mut lu = Lu::with_backend(b, false);
+    lu.matrix_mut().copy_from_slice(m);
+    lu.factor().ok()?;
+    Some((0..b).map(|k| lu.pivot_row(k)).collect())
 }
 
 fn is_constant(a: &Arena, e: Expr) -> bool {
@@ -301,5 +288,72 @@ mod tests {
         }
         // no order where the block is singular at the point
         assert_eq!(pivot_order(&a, &mass, &plan, at(1.0, 1.0)), None);
+    }
+
+    /// The textbook partial pivoting the order used to be computed by (first largest candidate,
+    /// rows swapped, every entry below updated): the ode crate's elimination picks the same rows,
+    /// on random blocks of every size the fixed-size paths cover and beyond, ties included.
+    #[test]
+    fn pivot_order_is_textbook_partial_pivoting() {
+        fn textbook(mut m: Vec<f64>, b: usize) -> Option<Vec<usize>> {
+            let mut order: Vec<usize> = (0..b).collect();
+            for k in 0..b {
+                let mut best = k;
+                for r in k + 1..b {
+                    if m[r * b + k].abs() > m[best * b + k].abs() {
+                        best = r;
+                    }
+                }
+                if m[best * b + k] == 0.0 {
+                    return None;
+                }
+                if best != k {
+                    for c in 0..b {
+                        m.swap(k * b + c, best * b + c);
+                    }
+                    order.swap(k, best);
+                }
+                let inv = 1.0 / m[k * b + k];
+                for r in k + 1..b {
+                    let l = m[r * b + k] * inv;
+                    for c in k + 1..b {
+                        m[r * b + c] -= l * m[k * b + c];
+                    }
+                }
+            }
+            Some(order)
+        }
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut swapped = 0;
+        for b in (1..=20).chain([31, 64, 70]) {
+            for trial in 0..20 {
+                // Entries on a coarse grid (ties of magnitude are common) or continuous.
+                let m: Vec<f64> = (0..b * b)
+                    .map(|_| {
+                        let u = (next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                        if trial % 2 == 0 { (u * 8.0).round() } else { u }
+                    })
+                    .collect();
+                let want = textbook(m.clone(), b);
+                assert_eq!(
+                    partial_pivoting_order(&m, b),
+                    want,
+                    "b = {b}, trial {trial}"
+                );
+                if let Some(o) = want {
+                    swapped += o.iter().enumerate().filter(|&(k, &r)| k != r).count();
+                }
+            }
+        }
+        assert!(
+            swapped > 1000,
+            "the blocks pivot off the diagonal: {swapped}"
+        );
     }
 }

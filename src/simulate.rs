@@ -169,16 +169,18 @@ impl System for ModelSystem<'_> {
             let r = je.output(0);
             let m = self.mf.output(0);
             let (col, sol) = (&mut self.col, &mut self.sol);
-            for j in 0..n {
-                for i in 0..n {
-                    col[i] = r[i * n + j];
-                }
-                if self.solver.solve(m, col, sol).is_err() {
-                    jac.fill(f64::NAN);
-                    break;
-                }
-                for i in 0..n {
-                    jac[i * n + j] = sol[i];
+            if self.solver.factor(m).is_err() {
+                jac.fill(f64::NAN);
+            } else {
+                // M factored once for all n columns.
+                for j in 0..n {
+                    for i in 0..n {
+                        col[i] = r[i * n + j];
+                    }
+                    self.solver.solve_factored(m, col, sol);
+                    for i in 0..n {
+                        jac[i * n + j] = sol[i];
+                    }
                 }
             }
         } else {

@@ -307,6 +307,7 @@ mod tsit5;
 
 pub use driver::{Solver, solve};
 pub use error::{Error, Failure};
+pub use linalg::Lu;
 pub use options::{Direction, Event, EventFunction, Method, Options, Tolerance, ToleranceMode};
 pub use solution::{EventRecord, Solution, Stats, Status};
 pub use system::{FnSystem, MassKind, System};

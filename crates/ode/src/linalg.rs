@@ -83,9 +83,11 @@ impl<T: faer::traits::ComplexField> FaerLu<T> {
     }
 }
 
-/// Real LU factors `P A = L U` stored in place.
+/// Real LU factors `P A = L U` of a row-major `n × n` matrix with partial pivoting, stored in
+/// place, with every buffer allocated once (factoring and solving allocate nothing). Fill
+/// [`Lu::matrix_mut`], [`Lu::factor`], then [`Lu::solve`] any number of right-hand sides.
 #[derive(Debug)]
-pub(crate) struct Lu {
+pub struct Lu {
     n: usize,
     /// Matrix to factor (row-major); holds the factors after
     /// [`Lu::factor`] on the small-n path.
@@ -105,12 +107,14 @@ pub(crate) struct Lu {
 }
 
 impl Lu {
-    pub(crate) fn new(n: usize) -> Self {
+    /// Factors for `n` unknowns: the own elimination below 64, faer's blocked LU from there.
+    pub fn new(n: usize) -> Self {
         Self::with_backend(n, n >= FAER_MIN_N)
     }
 
-    /// Choose the backend explicitly (tests compare the two).
-    pub(crate) fn with_backend(n: usize, use_faer: bool) -> Self {
+    /// Choose the backend explicitly: faer's blocked LU, or the own unblocked elimination (the
+    /// textbook order of operations, so its pivots are exactly partial pivoting's at any size).
+    pub fn with_backend(n: usize, use_faer: bool) -> Self {
         Self {
             n,
             a: vec![0.0; n * n],
@@ -126,8 +130,20 @@ impl Lu {
         }
     }
 
-    /// Factor `self.a` in place. `Err(column)` on a zero or non-finite pivot.
-    pub(crate) fn factor(&mut self) -> Result<(), usize> {
+    /// The matrix to factor, row-major (`n × n`).
+    pub fn matrix_mut(&mut self) -> &mut [f64] {
+        &mut self.a
+    }
+
+    /// Factor the matrix in place. `Err(column)` on a zero or non-finite pivot.
+    pub fn factor(&mut self) -> Result<(), usize> {
+        self.factor_with_threshold(0.0)
+    }
+
+    /// [`Lu::factor`], failing also on a pivot of magnitude `≤ tiny`: `Err(k)` at the first
+    /// elimination step `k` whose pivot is at most `tiny` or not finite (faer's path checks the
+    /// diagonal of `U` after factoring). [`Lu::pivot_row`] names the row that pivot came from.
+    pub fn factor_with_threshold(&mut self, tiny: f64) -> Result<(), usize> {
         let n = self.n;
         if let Some(f) = &mut self.faer {
             for i in 0..n {
@@ -135,12 +151,18 @@ impl Lu {
                     f.m[(i, j)] = self.a[i * n + j];
                 }
             }
-            return f.factor(|v| v.abs());
+            let zero_at = f.factor(|v| v.abs()).err();
+            let tiny_at = (0..n).find(|&k| f.m[(k, k)].abs() <= tiny);
+            return match (zero_at, tiny_at) {
+                (Some(a), Some(b)) => Err(a.min(b)),
+                (Some(k), None) | (None, Some(k)) => Err(k),
+                (None, None) => Ok(()),
+            };
         }
         macro_rules! fixed {
             ($($m:literal)*) => {
                 match n {
-                    $($m => return factor_fixed::<$m>(self),)*
+                    $($m => return factor_fixed::<$m>(self, tiny),)*
                     _ => {}
                 }
             };
@@ -158,7 +180,7 @@ impl Lu {
                 }
             }
             self.piv[k] = p;
-            if best == 0.0 || !best.is_finite() {
+            if best <= tiny || !best.is_finite() {
                 return Err(k);
             }
             if p != k {
@@ -193,8 +215,26 @@ impl Lu {
         Ok(())
     }
 
+    /// The row of the factored matrix that elimination step `k` took its pivot from (row `k` of
+    /// `P A`), for the steps up to the one [`Lu::factor`] stopped at.
+    pub fn pivot_row(&self, k: usize) -> usize {
+        if let Some(f) = &self.faer {
+            return f.perm[k];
+        }
+        // Step j swapped rows j and piv[j]: follow position piv[k] back through steps k-1, ..., 0.
+        let mut r = self.piv[k];
+        for j in (0..k).rev() {
+            if r == j {
+                r = self.piv[j];
+            } else if r == self.piv[j] {
+                r = j;
+            }
+        }
+        r
+    }
+
     /// Solve `A x = b` in place using the factors.
-    pub(crate) fn solve(&mut self, b: &mut [f64]) {
+    pub fn solve(&mut self, b: &mut [f64]) {
         let n = self.n;
         if let Some(f) = &mut self.faer {
             for i in 0..n {
@@ -250,7 +290,7 @@ impl Lu {
 /// same elimination (same pivots, same operations) on a stack copy
 /// with the loops unrolled; fills the transposed factors, inverse pivots
 /// and permutation for [`solve_fixed`].
-fn factor_fixed<const N: usize>(lu: &mut Lu) -> Result<(), usize> {
+fn factor_fixed<const N: usize>(lu: &mut Lu, tiny: f64) -> Result<(), usize> {
     let mut m = [[0.0; N]; N];
     for (i, row) in m.iter_mut().enumerate() {
         row.copy_from_slice(&lu.a[i * N..(i + 1) * N]);
@@ -270,7 +310,7 @@ fn factor_fixed<const N: usize>(lu: &mut Lu) -> Result<(), usize> {
             }
         }
         lu.piv[k] = p;
-        if best == 0.0 || !best.is_finite() {
+        if best <= tiny || !best.is_finite() {
             return Err(k);
         }
         if p != k {
