@@ -16,11 +16,11 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
-use sinew::import::{InputSchedule, Scenario};
 use sinew::ode::{Method, System};
 use sinew::{
     BuildOptions, CompiledModel, InitOptions, ModelParts, ModelSystem, OdeModel, SimOptions,
 };
+use sinew::{InputSchedule, Scenario};
 use sinew_mech::World;
 use sinew_mech::models::n_link_pendulum_on_cart;
 
@@ -51,11 +51,10 @@ fn n_link_chain(n: usize) -> OdeModel {
 }
 
 fn biceps_pulse() -> InputSchedule {
-    InputSchedule {
-        kind: InputSchedule::PIECEWISE_CONSTANT.into(),
-        breaks: vec![0.5, 1.5],
-        values: vec![vec![0.0, 0.0], vec![0.8, 0.0], vec![0.0, 0.0]],
-    }
+    InputSchedule::piecewise_constant(
+        vec![0.5, 1.5],
+        vec![vec![0.0, 0.0], vec![0.8, 0.0], vec![0.0, 0.0]],
+    )
 }
 
 fn pipeline(c: &mut Criterion) {
@@ -122,7 +121,7 @@ fn pipeline(c: &mut Criterion) {
     let scenario = Scenario {
         t_span: Some([0.0, 3.0]),
         t_eval: Some((0..=300).map(|i| i as f64 * 0.01).collect()),
-        initial_state: Some(x0.clone()),
+        initial_state: Some(x0.clone().into()),
         input_schedule: Some(biceps_pulse()),
         ..Default::default()
     };
@@ -160,7 +159,7 @@ fn pipeline(c: &mut Criterion) {
             p[k_index] = 1.0 + 9.0 * (i % 16) as f64 / 15.0;
             p[f_index] *= 0.7 + 0.6 * (i / 16) as f64 / 15.0;
             Scenario {
-                parameter_values: Some(p),
+                parameter_values: Some(p.into()),
                 ..scenario.clone()
             }
         })

@@ -13,11 +13,11 @@ use std::error::Error;
 use std::path::Path;
 use std::time::Instant;
 
-use sinew::import::{InputSchedule, Scenario};
 use sinew::plot::{Panel, plot_panels};
 use sinew::{
     BuildOptions, CompiledModel, InitOptions, SimOptions, Trajectory, consistent_state, simulate,
 };
+use sinew::{InputSchedule, Scenario};
 
 fn main() -> Result<(), Box<dyn Error>> {
     let out_dir = Path::new("out");
@@ -69,11 +69,10 @@ fn main() -> Result<(), Box<dyn Error>> {
         ("rest", InputSchedule::constant(vec![0.0, 0.0])),
         (
             "biceps_pulse",
-            InputSchedule {
-                kind: InputSchedule::PIECEWISE_CONSTANT.into(),
-                breaks: vec![0.5, 1.5],
-                values: vec![vec![0.0, 0.0], vec![0.8, 0.0], vec![0.0, 0.0]],
-            },
+            InputSchedule::piecewise_constant(
+                vec![0.5, 1.5],
+                vec![vec![0.0, 0.0], vec![0.8, 0.0], vec![0.0, 0.0]],
+            ),
         ),
     ];
     let opts = SimOptions::default();
@@ -83,7 +82,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             name: Some(name.into()),
             t_span: Some([0.0, 3.0]),
             t_eval: Some(t_eval.clone()),
-            initial_state: Some(x0.clone()),
+            initial_state: Some(x0.clone().into()),
             input_schedule: Some(schedule),
             ..Scenario::default()
         };

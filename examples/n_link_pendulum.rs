@@ -59,7 +59,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut sys = ModelSystem::new(
         &compiled,
         &compiled.parameter_values,
-        sinew::import::InputSchedule::constant(Vec::new()),
+        sinew::InputSchedule::constant(Vec::new()),
     );
     let x = compiled.initial_state.clone();
     let mut dx = vec![0.0; x.len()];

@@ -40,7 +40,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let scenario = checks
         .scenarios
         .iter()
-        .find(|s| s.name.as_deref() == Some("biceps_pulse"))
+        .find(|s| s.scenario.name.as_deref() == Some("biceps_pulse"))
+        .map(|s| &s.scenario)
         .ok_or("no biceps_pulse scenario in the checks file")?;
     let opts = SimOptions {
         method,

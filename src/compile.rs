@@ -17,6 +17,21 @@ use crate::explicit::{ExplicitRhs, PIVOT_THRESHOLD, explicit_rhs, pivot_order};
 use crate::init::{InitError, InitOptions, levels, newton_with, residual_and_jacobian};
 use crate::linsolve::MassSolver;
 use crate::model::OdeModel;
+use crate::scenario::Signature;
+use sinew_jit::Evaluator;
+
+/// Index of `name` among `names`, or [`Error::UnknownName`] with the nearest one.
+pub(crate) fn index_of(kind: &'static str, name: &str, names: &[String]) -> Result<usize, Error> {
+    names
+        .iter()
+        .position(|n| n == name)
+        .ok_or_else(|| Error::UnknownName {
+            kind,
+            name: name.to_owned(),
+            suggestion: crate::names::nearest(name, names.iter().map(String::as_str))
+                .map(str::to_owned),
+        })
+}
 
 /// A model compiled to native kernels, ready to simulate from many threads.
 pub struct CompiledModel {
@@ -55,6 +70,12 @@ pub struct CompiledModel {
     /// The constraint levels compiled for [`CompiledModel::consistent_state`], or why the model's
     /// constraints cannot be solved (no partition, counts that differ).
     pub constraints: Result<Vec<ConstraintKernel>, InitError>,
+    /// `t, x, r, p → [g (holonomic), h (velocity)]`: the constraint residuals, to check an initial
+    /// state; `None` for a model without constraints.
+    pub constraint_residuals: Option<Kernel>,
+    /// How many of [`Self::constraint_residuals`]' values are holonomic (the rest are velocity
+    /// constraints).
+    pub n_holonomic: usize,
     /// IR operation counts of the `(M, F)` kernel.
     pub mass_forcing_ops: OpCounts,
     /// Seconds spent lowering (building the specs and the symbolic Jacobian included).
@@ -304,6 +325,20 @@ impl CompiledModel {
                 .collect::<Result<Vec<_>, Error>>()?),
             Err(e) => Err(e),
         };
+        let residuals: Vec<Expr> = model
+            .holonomic
+            .iter()
+            .chain(&model.velocity_constraints)
+            .copied()
+            .collect();
+        let residual_ir = if residuals.is_empty() {
+            None
+        } else {
+            Some(Ir::lower(
+                a,
+                &spec("constraint_residuals", model).output("g", residuals),
+            )?)
+        };
         let lower_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         // The kernels evaluated at every stage or output sample pair their calls (two-lane
@@ -343,8 +378,13 @@ impl CompiledModel {
                 .collect::<Result<Vec<_>, Error>>()?),
             Err(e) => Err(e),
         };
+        let constraint_residuals = residual_ir
+            .map(|ir| Kernel::from_ir(ir, &unpaired))
+            .transpose()?;
         let compile_s = start.elapsed().as_secs_f64();
         Ok(CompiledModel {
+            constraint_residuals,
+            n_holonomic: model.holonomic.len(),
             state_names: model.state_names.clone(),
             input_names: model.input_names.clone(),
             parameter_names: model.parameter_names.clone(),
@@ -455,6 +495,82 @@ impl CompiledModel {
     /// runs (two samples per call); compiled once, on first call, from any thread.
     pub fn outputs_x2(&self) -> Result<&Kernel, Error> {
         with_x2(&self.outputs_x2, &self.outputs)
+    }
+
+    /// The model's names and defaults, for resolving scenarios.
+    pub fn signature(&self) -> Signature<'_> {
+        Signature {
+            state_names: &self.state_names,
+            input_names: &self.input_names,
+            parameter_names: &self.parameter_names,
+            initial_state: &self.initial_state,
+            parameter_values: &self.parameter_values,
+        }
+    }
+
+    /// The largest constraint residual at `(t, x, r, p)` above `tol`, as (`"holonomic"` or
+    /// `"velocity"`, index among its kind, residual); `None` if every constraint holds to `tol`.
+    /// `ev` is an evaluator of [`Self::constraint_residuals`].
+    pub fn constraint_violation(
+        &self,
+        ev: &mut Evaluator,
+        t: f64,
+        x: &[f64],
+        r: &[f64],
+        p: &[f64],
+        tol: f64,
+    ) -> Option<(&'static str, usize, f64)> {
+        ev.input_mut(0)[0] = t;
+        ev.input_mut(1).copy_from_slice(x);
+        ev.input_mut(2).copy_from_slice(r);
+        ev.input_mut(3).copy_from_slice(p);
+        ev.run();
+        let g = ev.output(0);
+        // NaN counts as a violation: `!(|g| <= tol)`.
+        let (i, v) = g
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| !(v.abs() <= tol))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+        let h = self.n_holonomic;
+        Some(if i < h {
+            ("holonomic", i, *v)
+        } else {
+            ("velocity", i - h, *v)
+        })
+    }
+
+    /// Index of the parameter `name`.
+    pub fn parameter_index(&self, name: &str) -> Result<usize, Error> {
+        index_of("parameter", name, &self.parameter_names)
+    }
+
+    /// The default value of parameter `name`.
+    pub fn parameter(&self, name: &str) -> Result<f64, Error> {
+        Ok(self.parameter_values[self.parameter_index(name)?])
+    }
+
+    /// Sets the default value of parameter `name` (what runs use unless their scenario says
+    /// otherwise).
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error> {
+        let i = self.parameter_index(name)?;
+        self.parameter_values[i] = value;
+        Ok(())
+    }
+
+    /// Index of the state `name`.
+    pub fn state_index(&self, name: &str) -> Result<usize, Error> {
+        index_of("state", name, &self.state_names)
+    }
+
+    /// Index of the input `name`.
+    pub fn input_index(&self, name: &str) -> Result<usize, Error> {
+        index_of("input", name, &self.input_names)
+    }
+
+    /// Index of the output `name` in the outputs kernel.
+    pub fn output_index(&self, name: &str) -> Result<usize, Error> {
+        index_of("output", name, &self.output_names)
     }
 
     /// Number of states.

@@ -14,7 +14,7 @@
 //! # fn main() -> Result<(), sinew::Error> {
 //! let model = sinew::import::load_model("model.json")?;
 //! let compiled = sinew::CompiledModel::new(&model)?;
-//! let scenario = sinew::import::Scenario { t_span: Some([0.0, 1.0]), ..Default::default() };
+//! let scenario = sinew::Scenario::span(0.0, 1.0);
 //! let opts = sinew::SimOptions::default();
 //! if let Err(sinew::Error::Integration { .. }) = sinew::simulate(&compiled, &scenario, &opts) {
 //!     if let Some(d) = sinew::explain_failure(&model, &compiled, &scenario, &opts)? {
@@ -31,8 +31,8 @@ use sinew_sym::{Arena, Expr, Node, Number};
 
 use crate::compile::CompiledModel;
 use crate::error::Error;
-use crate::import::{InputSchedule, Scenario};
 use crate::model::OdeModel;
+use crate::scenario::{InputSchedule, Scenario};
 use crate::simulate::{ModelSystem, SimOptions};
 
 /// Longest expression text kept in a [`Diagnosis`], in characters.
@@ -324,36 +324,20 @@ pub fn locate_nonfinite(
     scenario: &Scenario,
     opts: &SimOptions,
 ) -> Result<Option<FailingPoint>, Error> {
-    let [t0, t1] = scenario
-        .t_span
-        .ok_or_else(|| Error::Scenario("no t_span".into()))?;
-    let x0 = scenario
-        .initial_state
-        .clone()
-        .unwrap_or_else(|| model.initial_state.clone());
-    let p = scenario
-        .parameter_values
-        .clone()
-        .unwrap_or_else(|| model.parameter_values.clone());
-    let schedule = scenario
-        .input_schedule
-        .clone()
-        .unwrap_or_else(|| InputSchedule::constant(vec![0.0; model.n_inputs()]));
-    let stops: Vec<f64> = schedule
-        .breaks
-        .iter()
-        .copied()
-        .filter(|&b| b > t0 && b < t1)
-        .collect();
-    let mut options = Options::new(opts.method)
-        .rtol(opts.rtol)
-        .atol(opts.atol)
-        .max_steps(opts.max_steps)
-        .tstops(stops);
-    options = match &scenario.t_eval {
-        Some(te) => options.t_eval(te.clone()),
-        None => options.every_step(true),
-    };
+    let zero = crate::simulate::zero_schedule(model);
+    let mut rs = crate::simulate::resolve(model, scenario, &zero, opts)?;
+    let mut constraints = model.constraint_residuals.as_ref().map(|k| k.evaluator());
+    crate::simulate::initial_state(
+        model,
+        constraints.as_mut(),
+        &mut rs,
+        scenario.make_consistent,
+        opts.constraint_tol,
+    )?;
+    let (t0, t1) = (rs.t0, rs.t1);
+    let (x0, p, schedule) = (rs.x0.to_vec(), rs.p.to_vec(), rs.schedule.clone());
+    let mut options = Options::default();
+    crate::simulate::set_run_options(&mut options, opts, &[&schedule], t0, t1, rs.t_eval);
     let mut rec = Recorder {
         inner: ModelSystem::new(model, &p, schedule.clone()),
         schedule,

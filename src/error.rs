@@ -1,8 +1,8 @@
-//! The facade's error type.
+//! The facade's error type: one enum, each lower layer's error kept typed as its cause.
 
 use crate::trajectory::Trajectory;
 
-/// Everything that can go wrong between a model file and a trajectory.
+/// Everything that can go wrong between a model and a trajectory.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// Reading a `sympy-ode/1` model, checks or scenario file failed.
@@ -17,6 +17,20 @@ pub enum Error {
     /// Making the initial state consistent failed.
     #[error(transparent)]
     Init(#[from] crate::init::InitError),
+    /// The scenario does not fit the model (a length, a name, a time, the schedule, a violated
+    /// constraint).
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// The solver options make no sense (a tolerance that is not positive, no step allowed).
+    #[error("{what} = {value:e}: {problem}")]
+    Options {
+        /// The option (`rtol`, `atol`, `max_steps`, `constraint_tol`).
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        problem: &'static str,
+    },
     /// `M` cannot be solved for `ẋ`.
     #[error("singular mass matrix: row {row}: {detail}")]
     SingularMass {
@@ -28,25 +42,51 @@ pub enum Error {
     /// A vector of the wrong length or with non-finite entries.
     #[error("{what}: expected {expected} finite values, got {got}")]
     Shape {
-        /// Which vector (`initial_state`, `parameter_values`, `input_schedule.values[2]`, …).
+        /// Which vector.
         what: String,
         /// Required length.
         expected: usize,
-        /// Length given (or the index of the first non-finite entry's vector length).
+        /// Length given.
         got: usize,
     },
-    /// A scenario or option that makes no sense (`t_span` reversed, no end time, …).
-    #[error("invalid scenario: {0}")]
-    Scenario(String),
     /// A natively built model that is inconsistent (undeclared atom, duplicate, wrong kind).
     #[error("invalid model: {0}")]
     Model(String),
-    /// The integration stopped early; the partial trajectory is kept.
-    #[error("integration failed: {message}")]
+    /// A name the model does not have.
+    #[error("the model has no {kind} named `{name}`{}", crate::names::did_you_mean(suggestion.as_deref()))]
+    UnknownName {
+        /// "state", "input", "parameter" or "output".
+        kind: &'static str,
+        /// The name given.
+        name: String,
+        /// The nearest valid name, if one is close.
+        suggestion: Option<String>,
+    },
+    /// The integration stopped early. What stopped it comes first; the partial trajectory (every
+    /// sample up to the last accepted step) is kept.
+    #[error("integration failed: {}", crate::simulate::failure_message(source, *t, x, singular_mass.as_ref()))]
     Integration {
-        /// What failed, when, and in which component.
-        message: String,
+        /// What stopped the integrator.
+        source: sinew_ode::Error,
+        /// The last accepted time.
+        t: f64,
+        /// The state there.
+        x: Vec<f64>,
+        /// An earlier diagnostic: `M` was singular at some stage evaluation (row, time), which
+        /// made the right-hand side NaN there and the integrator shrink its steps.
+        singular_mass: Option<(usize, f64)>,
         /// Everything computed up to the failure.
         partial: Box<Trajectory>,
     },
+}
+
+/// A number as messages print it: as Rust prints it (shortest round-trip) when that is short, in
+/// exponent form when it is huge or tiny (a state of `1e308` is not 309 digits).
+pub(crate) fn number(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }

@@ -7,7 +7,7 @@
 //! ```no_run
 //! let model = sinew::import::load_model("tests/data/arm_lever.json")?;
 //! let compiled = sinew::CompiledModel::new(&model)?;
-//! let scenario = sinew::import::Scenario { t_span: Some([0.0, 3.0]), ..Default::default() };
+//! let scenario = sinew::Scenario::span(0.0, 3.0);
 //! let traj = sinew::simulate(&compiled, &scenario, &sinew::SimOptions::default())?;
 //! println!("{} samples, final state {:?}", traj.t.len(), traj.x.last());
 //! # Ok::<(), sinew::Error>(())
@@ -32,9 +32,11 @@ pub mod import;
 pub mod init;
 pub mod linsolve;
 pub mod model;
+pub mod names;
 pub mod native;
 pub mod pair;
 pub mod plot;
+pub mod scenario;
 pub mod selection;
 pub mod simulate;
 pub mod trajectory;
@@ -43,11 +45,11 @@ pub mod tutorial;
 pub use compile::{BuildOptions, CompiledModel, RhsChecks};
 pub use diagnose::{Diagnosis, FailingPoint, diagnose, explain_failure, locate_nonfinite};
 pub use error::Error;
-pub use import::{InputSchedule, Scenario};
 pub use init::{InitError, InitOptions, consistent_state};
 pub use model::{OdeModel, Partition};
 pub use native::ModelParts;
 pub use pair::PairSimulator;
+pub use scenario::{InputSchedule, Scenario, ScenarioError, Values};
 pub use selection::OutputSelection;
 pub use simulate::{ModelSystem, SimOptions, Simulator, simulate};
 pub use sinew_jit as jit;

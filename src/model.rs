@@ -6,6 +6,10 @@
 
 use sinew_sym::{Arena, Expr};
 
+use crate::compile::index_of;
+use crate::error::Error;
+use crate::scenario::Signature;
+
 /// Which generalized coordinates (or speeds) are independent and which dependent, as indices into
 /// [`OdeModel::states`].
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -60,5 +64,35 @@ impl OdeModel {
     /// Number of states.
     pub fn n_states(&self) -> usize {
         self.states.len()
+    }
+
+    /// The model's names and defaults, for resolving scenarios.
+    pub fn signature(&self) -> Signature<'_> {
+        Signature {
+            state_names: &self.state_names,
+            input_names: &self.input_names,
+            parameter_names: &self.parameter_names,
+            initial_state: &self.initial_state,
+            parameter_values: &self.parameter_values,
+        }
+    }
+
+    /// The default value of parameter `name`.
+    pub fn parameter(&self, name: &str) -> Result<f64, Error> {
+        Ok(self.parameter_values[index_of("parameter", name, &self.parameter_names)?])
+    }
+
+    /// Sets the default value of parameter `name`.
+    pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Error> {
+        let i = index_of("parameter", name, &self.parameter_names)?;
+        self.parameter_values[i] = value;
+        Ok(())
+    }
+
+    /// Sets the default initial value of state `name`.
+    pub fn set_initial_state(&mut self, name: &str, value: f64) -> Result<(), Error> {
+        let i = index_of("state", name, &self.state_names)?;
+        self.initial_state[i] = value;
+        Ok(())
     }
 }

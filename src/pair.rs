@@ -17,10 +17,10 @@ use sinew_ode::{Options, Solution, Solver, System};
 
 use crate::compile::CompiledModel;
 use crate::error::Error;
-use crate::import::{InputSchedule, Scenario};
+use crate::scenario::{InputSchedule, Resolved, Scenario};
 use crate::selection::OutputSelection;
 use crate::simulate::{
-    ModelSystem, Resolved, SimOptions, Simulator, refill_pair, reset_columns, resolve,
+    ModelSystem, SimOptions, Simulator, initial_state, refill_pair, reset_columns, resolve,
     set_run_options, zero_schedule,
 };
 use crate::trajectory::Trajectory;
@@ -56,10 +56,10 @@ impl<'a> PairSystem<'a> {
 
     fn reset(&mut self, runs: [&Resolved<'_>; 2]) {
         for (lane, rs) in runs.into_iter().enumerate() {
-            set_lane_parameters(&mut self.ev, lane, rs.p);
+            set_lane_parameters(&mut self.ev, lane, &rs.p);
             self.schedules[lane].clone_from(rs.schedule);
             self.set_inputs(lane, f64::NEG_INFINITY);
-            self.fallback[lane].reset(rs.p, rs.schedule);
+            self.fallback[lane].reset(&rs.p, rs.schedule);
         }
     }
 
@@ -125,6 +125,8 @@ pub struct PairSimulator<'a> {
     /// The outputs to evaluate: `None` for all the model's.
     selection: Option<&'a OutputSelection>,
     with_outputs: bool,
+    /// The constraint residuals' evaluator, for constrained models.
+    constraints: Option<sinew_jit::Evaluator>,
 }
 
 impl<'a> PairSimulator<'a> {
@@ -142,6 +144,7 @@ impl<'a> PairSimulator<'a> {
             outputs: None,
             selection: None,
             with_outputs: true,
+            constraints: model.constraint_residuals.as_ref().map(|k| k.evaluator()),
         })
     }
 
@@ -218,11 +221,19 @@ impl<'a> PairSimulator<'a> {
             outputs,
             selection,
             with_outputs,
+            constraints,
             ..
         } = self;
-        let [Ok(a), Ok(b)] = scenarios.map(|sc| resolve(model, sc, zero_inputs)) else {
+        let [Ok(mut a), Ok(mut b)] = scenarios.map(|sc| resolve(model, sc, zero_inputs, opts))
+        else {
             return false;
         };
+        for (rs, sc) in [(&mut a, scenarios[0]), (&mut b, scenarios[1])] {
+            let tol = opts.constraint_tol;
+            if initial_state(model, constraints.as_mut(), rs, sc.make_consistent, tol).is_err() {
+                return false;
+            }
+        }
         if opts.method.is_implicit() || a.t0 != b.t0 || a.t1 != b.t1 || a.t_eval != b.t_eval {
             return false;
         }
@@ -322,7 +333,13 @@ fn paired(
         rs[0].t_eval,
     );
     x0.clear();
-    x0.extend(rs[0].x0.iter().zip(rs[1].x0).flat_map(|(&a, &b)| [a, b]));
+    x0.extend(
+        rs[0]
+            .x0
+            .iter()
+            .zip(rs[1].x0.iter())
+            .flat_map(|(&a, &b)| [a, b]),
+    );
     debug_assert_eq!(x0.len(), 2 * model.n_states());
     match solver.solve_into(sys, t0, t1, x0, options, solution) {
         Ok(()) => true,
@@ -344,7 +361,7 @@ fn eval_outputs_pair<'s>(
     cols: [&mut Vec<(String, Vec<f64>)>; 2],
 ) {
     for (lane, r) in runs.iter().enumerate() {
-        set_lane_parameters(ev, lane, r.p);
+        set_lane_parameters(ev, lane, &r.p);
     }
     let [a, b] = cols;
     for (&ts, xs) in t.iter().zip(states) {

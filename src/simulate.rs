@@ -13,8 +13,8 @@ use sinew_ode::{Method, Options, Solution, Solver, System};
 
 use crate::compile::CompiledModel;
 use crate::error::Error;
-use crate::import::{InputSchedule, Scenario};
 use crate::linsolve::MassSolver;
+use crate::scenario::{InputSchedule, Resolved, Scenario, ScenarioError};
 use crate::selection::OutputSelection;
 use crate::trajectory::{Timing, Trajectory};
 
@@ -29,6 +29,47 @@ pub struct SimOptions {
     pub atol: f64,
     /// Step limit (accepted plus rejected).
     pub max_steps: usize,
+    /// The largest constraint residual accepted at the initial state of a constrained model (in
+    /// the constraints' own units: lengths, velocities); beyond it the run is refused unless the
+    /// scenario asks for the state to be made consistent. Default `1e-6`: Newton's method
+    /// (`sinew init`, [`CompiledModel::consistent_state`]) leaves residuals near `1e-13`, SciPy's
+    /// `fsolve` in the tutorial ~1e-12, while a hand-set configuration is off by `1e-3` or more.
+    pub constraint_tol: f64,
+}
+
+impl SimOptions {
+    /// Checks the options: `rtol > 0` and `atol >= 0` finite, at least one step, a finite
+    /// non-negative `constraint_tol`. The one place the facade checks them.
+    pub fn check(&self) -> Result<(), Error> {
+        let bad = |what, value: f64, problem| {
+            Err(Error::Options {
+                what,
+                value,
+                problem,
+            })
+        };
+        if !(self.rtol.is_finite() && self.rtol > 0.0) {
+            return bad("rtol", self.rtol, "tolerances must be positive and finite");
+        }
+        if !(self.atol.is_finite() && self.atol >= 0.0) {
+            return bad(
+                "atol",
+                self.atol,
+                "tolerances must be non-negative and finite",
+            );
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", 0.0, "at least one step must be allowed");
+        }
+        if !(self.constraint_tol.is_finite() && self.constraint_tol >= 0.0) {
+            return bad(
+                "constraint_tol",
+                self.constraint_tol,
+                "tolerances must be non-negative and finite",
+            );
+        }
+        Ok(())
+    }
 }
 
 impl Default for SimOptions {
@@ -44,6 +85,7 @@ impl Default for SimOptions {
             rtol: 1e-6,
             atol: 1e-8,
             max_steps: 1_000_000,
+            constraint_tol: 1e-6,
         }
     }
 }
@@ -193,81 +235,72 @@ impl System for ModelSystem<'_> {
     }
 }
 
-/// The values a scenario resolves to against a model's defaults, borrowed from either (resolving
-/// allocates nothing).
-pub(crate) struct Resolved<'s> {
-    pub(crate) t0: f64,
-    pub(crate) t1: f64,
-    pub(crate) x0: &'s [f64],
-    pub(crate) p: &'s [f64],
-    pub(crate) schedule: &'s InputSchedule,
-    pub(crate) t_eval: Option<&'s [f64]>,
-}
-
-fn check_vec(what: &str, v: &[f64], n: usize) -> Result<(), Error> {
-    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
-        return Err(Error::Shape {
-            what: what.into(),
-            expected: n,
-            got: v.len(),
-        });
-    }
-    Ok(())
-}
-
-/// `sc` against `model`'s defaults; `zero_inputs` is the schedule of a scenario without one (all
-/// inputs zero, [`zero_schedule`]).
+/// `sc` resolved against `model` (its defaults; `zero_inputs` for a scenario without a schedule)
+/// with the options checked: the one entry of every simulator.
 pub(crate) fn resolve<'s>(
     model: &'s CompiledModel,
     sc: &'s Scenario,
     zero_inputs: &'s InputSchedule,
+    opts: &SimOptions,
 ) -> Result<Resolved<'s>, Error> {
-    let [t0, t1] = sc
-        .t_span
-        .ok_or_else(|| Error::Scenario("no t_span (give one in the scenario or --t-end)".into()))?;
-    if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
-        return Err(Error::Scenario(format!(
-            "t_span [{t0}, {t1}] must be finite and increasing"
-        )));
+    opts.check()?;
+    Ok(sc.resolve(&model.signature(), zero_inputs)?)
+}
+
+/// The initial state of a run: made consistent with the constraints if the scenario asks for it,
+/// else checked against them (`ev` evaluates the model's constraint residuals).
+pub(crate) fn initial_state<'s>(
+    model: &CompiledModel,
+    ev: Option<&mut Evaluator>,
+    rs: &mut Resolved<'s>,
+    make_consistent: bool,
+    tol: f64,
+) -> Result<(), Error> {
+    let Some(ev) = ev else {
+        return Ok(());
+    };
+    if make_consistent {
+        let x = model
+            .consistent_state(&rs.x0, &rs.p, crate::InitOptions::default())
+            .map_err(ScenarioError::Init)?;
+        rs.x0 = std::borrow::Cow::Owned(x);
+        return Ok(());
     }
-    let x0 = sc.initial_state.as_deref().unwrap_or(&model.initial_state);
-    let p = sc
-        .parameter_values
-        .as_deref()
-        .unwrap_or(&model.parameter_values);
-    // A non-finite entry is named (index and state or parameter) before the length check.
-    for (what, v, names) in [
-        ("initial_state", x0, &model.state_names),
-        ("parameter_values", p, &model.parameter_names),
-    ] {
-        if let Some(i) = v.iter().position(|x| !x.is_finite())
-            && v.len() == names.len()
-        {
-            return Err(Error::Scenario(format!(
-                "{what}[{i}] (`{}`) = {} is not finite",
-                names[i], v[i]
-            )));
-        }
-    }
-    check_vec("initial_state", x0, model.n_states())?;
-    check_vec("parameter_values", p, model.n_parameters())?;
-    let schedule = sc.input_schedule.as_ref().unwrap_or(zero_inputs);
-    schedule.validate(model.n_inputs(), "input_schedule")?;
-    if let Some(te) = &sc.t_eval
-        && (te.iter().any(|&t| !(t >= t0 && t <= t1)) || te.windows(2).any(|w| w[1] < w[0]))
+    if let Some((what, index, residual)) =
+        model.constraint_violation(ev, rs.t0, &rs.x0, rs.schedule.value_at(rs.t0), &rs.p, tol)
     {
-        return Err(Error::Scenario(
-            "t_eval must be nondecreasing and inside t_span".into(),
+        return Err(ScenarioError::Inconsistent {
+            what,
+            index,
+            residual,
+            tolerance: tol,
+        }
+        .into());
+    }
+    Ok(())
+}
+
+/// The failure of a run, leading with what stopped it: the integrator's cause, the last accepted
+/// time and state, then (marked as earlier) a singular mass matrix met at a stage evaluation.
+pub(crate) fn failure_message(
+    source: &sinew_ode::Error,
+    t: f64,
+    x: &[f64],
+    singular_mass: Option<&(usize, f64)>,
+) -> String {
+    let state: Vec<String> = x.iter().map(|&v| crate::error::number(v)).collect();
+    let t = crate::error::number(t);
+    let mut m = format!(
+        "{source}; last accepted t = {t}, x = [{}]",
+        state.join(", ")
+    );
+    if let Some((row, ts)) = singular_mass {
+        m.push_str(&format!(
+            "; earlier diagnostic: singular mass matrix (row {row}) at a stage evaluation at t = {}",
+            crate::error::number(*ts)
         ));
     }
-    Ok(Resolved {
-        t0,
-        t1,
-        x0,
-        p,
-        schedule,
-        t_eval: sc.t_eval.as_deref(),
-    })
+    m
 }
 
 /// All inputs zero at all times: the schedule of a scenario that gives none.
@@ -293,7 +326,7 @@ pub(crate) fn set_run_options(
     o.tstops.clear();
     for s in schedules {
         o.tstops
-            .extend(s.breaks.iter().copied().filter(|&b| b > t0 && b < t1));
+            .extend(s.breaks().iter().copied().filter(|&b| b > t0 && b < t1));
     }
     match (t_eval, &mut o.t_eval) {
         (Some(te), Some(buf)) => {
@@ -334,6 +367,8 @@ pub struct Simulator<'a> {
     /// The outputs `outputs` computes: `None` for all the model's.
     selection: Option<&'a OutputSelection>,
     with_outputs: bool,
+    /// The constraint residuals' evaluator, for constrained models.
+    constraints: Option<Evaluator>,
 }
 
 impl<'a> Simulator<'a> {
@@ -350,6 +385,7 @@ impl<'a> Simulator<'a> {
             outputs: model.outputs.evaluator(),
             selection: None,
             with_outputs: true,
+            constraints: model.constraint_residuals.as_ref().map(|k| k.evaluator()),
         }
     }
 
@@ -395,8 +431,15 @@ impl<'a> Simulator<'a> {
         out: &mut Trajectory,
     ) -> Result<(), Error> {
         let model = self.model;
-        let rs = resolve(model, scenario, &self.zero_inputs)?;
-        self.sys.reset(rs.p, rs.schedule);
+        let mut rs = resolve(model, scenario, &self.zero_inputs, opts)?;
+        initial_state(
+            model,
+            self.constraints.as_mut(),
+            &mut rs,
+            scenario.make_consistent,
+            opts.constraint_tol,
+        )?;
+        self.sys.reset(&rs.p, rs.schedule);
         set_run_options(
             &mut self.options,
             opts,
@@ -410,7 +453,7 @@ impl<'a> Simulator<'a> {
             &mut self.sys,
             rs.t0,
             rs.t1,
-            rs.x0,
+            &rs.x0,
             &self.options,
             &mut self.solution,
         );
@@ -418,15 +461,8 @@ impl<'a> Simulator<'a> {
         let failure = match result {
             Ok(()) => None,
             Err(f) => {
-                let msg = match self.sys.failure {
-                    Some((row, t)) => format!(
-                        "singular mass matrix (row {row}) at t = {t}; integrator: {} (last accepted t = {}, x = {:?})",
-                        f.error, f.t, f.x
-                    ),
-                    None => format!("{} (last accepted t = {}, x = {:?})", f.error, f.t, f.x),
-                };
                 self.solution = *f.solution;
-                Some(msg)
+                Some((f.error, f.t, f.x, self.sys.failure))
             }
         };
         let sol = &self.solution;
@@ -439,7 +475,7 @@ impl<'a> Simulator<'a> {
             eval_outputs(
                 names,
                 &mut self.outputs,
-                rs.p,
+                &rs.p,
                 rs.schedule,
                 &out.t,
                 &out.x,
@@ -450,12 +486,30 @@ impl<'a> Simulator<'a> {
         }
         match failure {
             None => Ok(()),
-            Some(message) => {
-                let mut partial = Box::new(std::mem::take(out));
-                partial.failure = Some(message.clone());
-                Err(Error::Integration { message, partial })
+            Some((source, t, x, singular_mass)) => {
+                Err(integration_error(out, source, t, x, singular_mass))
             }
         }
+    }
+}
+
+/// [`Error::Integration`] taking the partial trajectory out of `out` (left empty), its failure
+/// message set.
+pub(crate) fn integration_error(
+    out: &mut Trajectory,
+    source: sinew_ode::Error,
+    t: f64,
+    x: Vec<f64>,
+    singular_mass: Option<(usize, f64)>,
+) -> Error {
+    let mut partial = Box::new(std::mem::take(out));
+    partial.failure = Some(failure_message(&source, t, &x, singular_mass.as_ref()));
+    Error::Integration {
+        source,
+        t,
+        x,
+        singular_mass,
+        partial,
     }
 }
 

@@ -3,9 +3,10 @@
 //! nothing per run, with and without outputs, whatever the run's parameters and schedule (the
 //! runs differ, so the step sequences and sample counts of the raw solution do too).
 
-use sinew::import::{InputSchedule, Scenario, load_checks, load_model};
+use sinew::import::{load_checks, load_model};
 use sinew::ode::Method;
 use sinew::{CompiledModel, PairSimulator, SimOptions, Simulator, Trajectory};
+use sinew::{InputSchedule, Scenario};
 
 // dhat's allocator counts every allocation (without unsafe code here).
 #[global_allocator]
@@ -31,9 +32,9 @@ fn scenarios(model: &CompiledModel, base: &Scenario, n: usize) -> Vec<Scenario> 
             let mut sc = base.clone();
             let mut p = model.parameter_values.clone();
             p[k] *= 0.5 + 0.25 * i as f64;
-            sc.parameter_values = Some(p);
+            sc.parameter_values = Some(p.into());
             let s: &mut InputSchedule = sc.input_schedule.as_mut().expect("schedule");
-            s.values[1][0] = 0.3 + 0.1 * i as f64;
+            s.values_mut()[1][0] = 0.3 + 0.1 * i as f64;
             sc
         })
         .collect()
@@ -48,8 +49,9 @@ fn warm_simulators_allocate_nothing_per_run() {
     let base = checks
         .scenarios
         .iter()
-        .find(|s| s.name.as_deref() == Some("biceps_pulse"))
+        .find(|s| s.scenario.name.as_deref() == Some("biceps_pulse"))
         .expect("biceps_pulse")
+        .scenario
         .clone();
     let runs = scenarios(&compiled, &base, 6);
     let opts = SimOptions {

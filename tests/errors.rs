@@ -4,11 +4,11 @@
 //! what is actually printed. (The command-line-only rows are tested in `crates/cli/tests/cli.rs`.)
 
 use serde_json::{Value, json};
-use sinew::import::{ImportError, InputSchedule, MAX_DEPTH, Scenario, parse_model};
+use sinew::import::{ImportError, MAX_DEPTH, parse_model};
 use sinew::ode::Method;
 use sinew::{
-    BuildOptions, CompiledModel, Error, InitError, InitOptions, OdeModel, SimOptions,
-    consistent_state, diagnose, explain_failure, simulate,
+    BuildOptions, CompiledModel, Error, InitError, InitOptions, OdeModel, Scenario, ScenarioError,
+    SimOptions, consistent_state, diagnose, explain_failure, simulate,
 };
 
 const X: &str = "Function('x')(Symbol('t'))";
@@ -303,20 +303,28 @@ fn scenario_breaks_not_increasing() {
             "breaks": [0.5, 0.2], "values": [[], [], []]}}"#,
     )
     .unwrap();
-    let e = sc.validate(&m, "scenario").expect_err("rejected");
-    assert!(matches!(e, ImportError::Invalid { .. }), "{e:?}");
-    documented(&e.to_string(), &["scenario.input_schedule.breaks[1]"]);
+    let e = sc.validate(&m.signature()).expect_err("rejected");
+    assert!(matches!(e, ScenarioError::Schedule { .. }), "{e:?}");
+    documented(
+        &e.to_string(),
+        &["input_schedule.breaks[1]", "0.2 follows 0.5"],
+    );
 }
 
 #[test]
 fn scenario_wrong_length() {
     let m = model(&one_state());
     let sc = sinew::import::parse_scenario(r#"{"initial_state": [1, 2, 3]}"#).unwrap();
-    let e = sc.validate(&m, "scenario").expect_err("rejected");
+    let e = Scenario {
+        t_span: Some([0.0, 1.0]),
+        ..sc
+    }
+    .validate(&m.signature())
+    .expect_err("rejected");
     assert!(
         matches!(
             e,
-            ImportError::Shape {
+            ScenarioError::Length {
                 expected: 1,
                 found: 3,
                 ..
@@ -324,14 +332,14 @@ fn scenario_wrong_length() {
         ),
         "{e:?}"
     );
-    documented(&e.to_string(), &["scenario.initial_state"]);
+    documented(&e.to_string(), &["initial_state", "(x)"]);
 }
 
 #[test]
 fn simulate_non_finite_parameter() {
     let c = compiled(&model(&one_state()));
     let sc = Scenario {
-        parameter_values: Some(vec![f64::INFINITY]),
+        parameter_values: Some(vec![f64::INFINITY].into()),
         ..span(1.0)
     };
     let e = simulate(&c, &sc, &SimOptions::default()).expect_err("rejected");
@@ -571,10 +579,9 @@ fn native_model_with_a_symbol_as_state() {
 
 #[test]
 fn input_schedule_wrong_type() {
-    let s = InputSchedule {
-        kind: "linear".into(),
-        ..InputSchedule::constant(vec![])
-    };
-    let e = s.validate(0, "input_schedule").expect_err("rejected");
-    documented(&e.to_string(), &["input_schedule.type", "`linear`"]);
+    let e =
+        sinew::import::parse_scenario(r#"{"input_schedule": {"type": "linear", "values": [[]]}}"#)
+            .expect_err("rejected");
+    assert!(matches!(e, ImportError::Json { .. }), "{e:?}");
+    documented(&e.to_string(), &["`linear`", "`piecewise_constant`"]);
 }

@@ -1,9 +1,10 @@
-//! Scenarios, input schedules and the checks reader.
+//! Scenarios (the typed `sinew::Scenario`, its file form), input schedules and the checks reader.
 
 use sinew::import::{
-    CHECKS_FORMAT, ImportError, InputSchedule, Scenario, load_checks, load_model, parse_checks,
-    parse_scenario,
+    CHECKS_FORMAT, ImportError, load_checks, load_model, parse_checks, parse_model, parse_scenario,
 };
+use sinew::scenario::Field;
+use sinew::{InputSchedule, Scenario, ScenarioError, Values};
 
 fn data(name: &str) -> String {
     format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
@@ -12,24 +13,28 @@ fn data(name: &str) -> String {
 #[test]
 fn every_scenario_field_is_optional() {
     assert_eq!(parse_scenario("{}").unwrap(), Scenario::default());
-    let s = parse_scenario(r#"{"t_span": [0, 2.5], "unknown_field": 1}"#).unwrap();
-    assert_eq!(s.t_span, Some([0.0, 2.5]));
-    assert_eq!(s.input_schedule, None);
     let s = parse_scenario(
         r#"{"name": "pulse", "t_span": [0.0, 3.0], "t_eval": [0.0, 1.5, 3.0],
-            "initial_state": [1, 2], "parameter_values": [3],
-            "input_schedule": {"type": "piecewise_constant", "breaks": [0.5], "values": [[0], [0.8]]}}"#,
+            "initial_state": [1, 2], "parameter_values": {"k": 3},
+            "input_schedule": {"type": "piecewise_constant", "breaks": [0.5], "values": [[0], [0.8]]},
+            "make_consistent": true}"#,
     )
     .unwrap();
     assert_eq!(s.name.as_deref(), Some("pulse"));
     assert_eq!(s.t_eval.as_deref(), Some(&[0.0, 1.5, 3.0][..]));
-    assert_eq!(s.initial_state.as_deref(), Some(&[1.0, 2.0][..]));
-    let sched = s.input_schedule.unwrap();
-    assert_eq!(sched.kind, InputSchedule::PIECEWISE_CONSTANT);
-    assert_eq!(sched.values, [[0.0], [0.8]]);
-    // Written back, only the fields present appear.
+    assert_eq!(s.initial_state, Some(Values::Vector(vec![1.0, 2.0])));
+    assert_eq!(s.parameter_values, Some(Values::named([("k", 3.0)])));
+    assert!(s.make_consistent);
+    let sched = s.input_schedule.as_ref().unwrap();
+    assert_eq!(sched.values(), [[0.0], [0.8]]);
+    assert_eq!(sched.breaks(), [0.5]);
+    // Written back, only the fields present appear, and the text reads back to the same scenario.
     let back = serde_json::to_string(&parse_scenario(r#"{"t_span": [0, 1]}"#).unwrap()).unwrap();
     assert_eq!(back, r#"{"t_span":[0.0,1.0]}"#);
+    assert_eq!(
+        parse_scenario(&serde_json::to_string(&s).unwrap()).unwrap(),
+        s
+    );
     assert!(matches!(
         parse_scenario(r#"{"t_span": [0]}"#),
         Err(ImportError::Json { .. })
@@ -37,13 +42,57 @@ fn every_scenario_field_is_optional() {
 }
 
 #[test]
+fn an_unknown_key_is_an_error_with_the_nearest_key() {
+    // A misspelt schedule must not vanish silently (the biceps pulse would).
+    let e = parse_scenario(
+        r#"{"t_span": [0, 3],
+ "input_shedule": {"type": "piecewise_constant", "breaks": [0.5], "values": [[0], [0.8]]}}"#,
+    )
+    .expect_err("rejected");
+    match &e {
+        ImportError::UnknownKey {
+            key,
+            suggestion,
+            line,
+            ..
+        } => {
+            assert_eq!(key, "input_shedule");
+            assert_eq!(suggestion.as_deref(), Some("input_schedule"));
+            assert_eq!(*line, 2);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        e.to_string().contains("did you mean `input_schedule`"),
+        "{e}"
+    );
+    // Inside the schedule too.
+    let e = parse_scenario(
+        r#"{"input_schedule": {"type": "piecewise_constant", "brakes": [0.5], "values": [[0], [0.8]]}}"#,
+    )
+    .expect_err("rejected");
+    assert!(
+        matches!(&e, ImportError::UnknownKey { key, suggestion: Some(s), .. } if key == "brakes" && s == "breaks"),
+        "{e:?}"
+    );
+    // And in a model file.
+    let text = std::fs::read_to_string(data("arm_lever.json")).unwrap();
+    let bad = text.replacen("\"parameter_values\"", "\"parameter_value\"", 1);
+    let e = parse_model(&bad).err().expect("rejected");
+    assert!(
+        matches!(&e, ImportError::UnknownKey { key, suggestion: Some(s), .. } if key == "parameter_value" && s == "parameter_values"),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn piecewise_constant_schedule_switches_at_the_breaks() {
-    let s = InputSchedule {
-        kind: InputSchedule::PIECEWISE_CONSTANT.into(),
-        breaks: vec![0.5, 1.5],
-        values: vec![vec![0.0, 0.0], vec![0.8, 0.0], vec![0.0, 0.1]],
-    };
-    s.validate(2, "s").unwrap();
+    let s = InputSchedule::piecewise_constant(
+        vec![0.5, 1.5],
+        vec![vec![0.0, 0.0], vec![0.8, 0.0], vec![0.0, 0.1]],
+    );
+    let inputs = ["e1".to_owned(), "e2".to_owned()];
+    s.validate(&inputs).unwrap();
     // v0 for t < b0, v1 for b0 <= t < b1, v2 for t >= b1.
     assert_eq!(s.value_at(0.0), [0.0, 0.0]);
     assert_eq!(s.value_at(0.5), [0.8, 0.0]);
@@ -56,62 +105,145 @@ fn piecewise_constant_schedule_switches_at_the_breaks() {
         (c.value_at(-1.0), c.value_at(1e9)),
         (&[0.3][..], &[0.3][..])
     );
-    c.validate(1, "c").unwrap();
+    c.validate(&inputs[..1]).unwrap();
+    // clone_from reuses the buffers and copies exactly.
+    let mut d = InputSchedule::constant(vec![9.0, 9.0]);
+    d.clone_from(&s);
+    assert_eq!(d, s);
 }
 
 #[test]
-fn invalid_schedules_name_the_field() {
-    let base = InputSchedule {
-        kind: InputSchedule::PIECEWISE_CONSTANT.into(),
-        breaks: vec![0.5, 1.5],
-        values: vec![vec![0.0], vec![1.0], vec![0.0]],
-    };
-    let field_of = |s: &InputSchedule, m| match s.validate(m, "sched") {
-        Err(ImportError::Invalid { field, .. } | ImportError::Shape { field, .. }) => field,
+fn invalid_schedules_name_the_place() {
+    let base =
+        InputSchedule::piecewise_constant(vec![0.5, 1.5], vec![vec![0.0], vec![1.0], vec![0.0]]);
+    let one = ["e".to_owned()];
+    let place = |s: &InputSchedule, inputs: &[String]| match s.validate(inputs) {
+        Err(ScenarioError::Schedule { at, .. }) => at,
         other => panic!("{other:?}"),
     };
     let mut s = base.clone();
-    s.kind = "linear".into();
-    assert_eq!(field_of(&s, 1), "sched.type");
+    *s.breaks_mut() = vec![1.5, 0.5];
+    assert_eq!(place(&s, &one), "breaks[1]");
     let mut s = base.clone();
-    s.breaks = vec![1.5, 0.5];
-    assert_eq!(field_of(&s, 1), "sched.breaks[1]");
+    s.values_mut().pop();
+    assert_eq!(place(&s, &one), "values");
+    assert_eq!(place(&base, &[]), "values[0]");
     let mut s = base.clone();
-    s.values.pop();
-    assert_eq!(field_of(&s, 1), "sched.values");
-    assert_eq!(field_of(&base, 2), "sched.values[0]");
-    let mut s = base.clone();
-    s.values[2][0] = f64::NAN;
-    assert_eq!(field_of(&s, 1), "sched.values[2][0]");
+    s.values_mut()[2][0] = f64::NAN;
+    assert_eq!(place(&s, &one), "values[2][0]");
+    let e = s.validate(&one).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "input_schedule.values[2][0]: input `e` = NaN is not finite"
+    );
 }
 
 #[test]
 fn scenarios_are_checked_against_the_model() {
     let model = load_model(data("arm_lever.json")).unwrap();
+    let sig = model.signature();
     let ok = parse_scenario(r#"{"t_span": [0, 1], "t_eval": [0, 0.5, 1]}"#).unwrap();
-    ok.validate(&model, "scenario").unwrap();
-    for (json, field) in [
-        (r#"{"t_span": [1, 0]}"#, "scenario.t_span"),
-        (
-            r#"{"t_span": [0, 1], "t_eval": [0, 2]}"#,
-            "scenario.t_eval[1]",
-        ),
-        (r#"{"t_eval": [1, 0]}"#, "scenario.t_eval[1]"),
-        (r#"{"initial_state": [0, 0]}"#, "scenario.initial_state"),
-        (r#"{"parameter_values": [1]}"#, "scenario.parameter_values"),
-        (
-            r#"{"input_schedule": {"type": "piecewise_constant", "breaks": [], "values": [[0]]}}"#,
-            "scenario.input_schedule.values[0]",
-        ),
-        (r#"{"t": [0, 1], "x": [[0]]}"#, "scenario.x"),
-    ] {
-        match parse_scenario(json).unwrap().validate(&model, "scenario") {
-            Err(ImportError::Invalid { field: f, .. } | ImportError::Shape { field: f, .. }) => {
-                assert_eq!(f, field, "{json}")
-            }
-            other => panic!("{json}: {other:?}"),
+    ok.validate(&sig).unwrap();
+    let err = |json: &str| parse_scenario(json).unwrap().validate(&sig).unwrap_err();
+    let zero = InputSchedule::constant(vec![0.0; 2]);
+    let no_span = parse_scenario(r#"{"t_eval": [0]}"#).unwrap();
+    no_span.validate(&sig).unwrap();
+    assert_eq!(
+        no_span.resolve(&sig, &zero).unwrap_err(),
+        ScenarioError::NoTimeSpan
+    );
+    assert_eq!(
+        err(r#"{"t_span": [1, 0]}"#),
+        ScenarioError::TimeSpan { t0: 1.0, t1: 0.0 }
+    );
+    assert!(matches!(
+        err(r#"{"t_span": [0, 1], "t_eval": [0, 2]}"#),
+        ScenarioError::Sample { index: 1, .. }
+    ));
+    assert!(matches!(
+        err(r#"{"t_span": [0, 1], "t_eval": [0.5, 0.2]}"#),
+        ScenarioError::Sample { index: 1, .. }
+    ));
+    let e = err(r#"{"t_span": [0, 1], "initial_state": [0, 0]}"#);
+    assert_eq!(
+        e.to_string(),
+        "initial_state has 2 entries, the model has 10 states (q1, q2, …, a_triceps)"
+    );
+    assert!(matches!(
+        err(r#"{"t_span": [0, 1], "parameter_values": [1]}"#),
+        ScenarioError::Length {
+            field: Field::ParameterValues,
+            found: 1,
+            expected: 19,
+            ..
         }
+    ));
+    let e = err(r#"{"t_span": [0, 1], "parameter_values": {"F_M_max_bicep": 400}}"#);
+    assert_eq!(
+        e,
+        ScenarioError::UnknownName {
+            field: Field::ParameterValues,
+            name: "F_M_max_bicep".into(),
+            suggestion: Some("F_M_max_biceps".into()),
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "parameter_values: the model has no parameter named `F_M_max_bicep` (did you mean `F_M_max_biceps`?)"
+    );
+    assert!(
+        matches!(
+            err(r#"{"t_span": [0, 1], "initial_state": {"q1": 0.1, "q1": 0.2}}"#),
+            ScenarioError::DuplicateName { .. }
+        ) || matches!(
+            parse_scenario(r#"{"initial_state": {"q1": 0.1, "q1": 0.2}}"#),
+            Err(ImportError::Json { .. })
+        )
+    );
+    assert!(matches!(
+        err(
+            r#"{"t_span": [0, 1], "input_schedule": {"type": "piecewise_constant", "breaks": [], "values": [[0]]}}"#
+        ),
+        ScenarioError::Schedule { .. }
+    ));
+}
+
+#[test]
+fn values_by_name_fill_the_defaults() {
+    let model = load_model(data("arm_lever.json")).unwrap();
+    let sig = model.signature();
+    let zero = InputSchedule::constant(vec![0.0; 2]);
+    let sc = Scenario {
+        parameter_values: Some(Values::named([("k", 5.0), ("c", 0.7)])),
+        initial_state: Some(Values::named([("u1", 0.25)])),
+        ..Scenario::span(0.0, 1.0)
+    };
+    let rs = sc.resolve(&sig, &zero).unwrap();
+    let k = model.parameter_names.iter().position(|n| n == "k").unwrap();
+    let c = model.parameter_names.iter().position(|n| n == "c").unwrap();
+    for (i, (&got, &default)) in rs.p.iter().zip(&model.parameter_values).enumerate() {
+        let want = match i {
+            i if i == k => 5.0,
+            i if i == c => 0.7,
+            _ => default,
+        };
+        assert_eq!(
+            got.to_bits(),
+            want.to_bits(),
+            "{}",
+            model.parameter_names[i]
+        );
     }
+    let mut x = model.initial_state.clone();
+    x[4] = 0.25;
+    assert_eq!(&rs.x0[..], &x[..]);
+    // A full vector is borrowed as it is.
+    let sc = Scenario {
+        parameter_values: Some(model.parameter_values.clone().into()),
+        ..Scenario::span(0.0, 1.0)
+    };
+    let rs = sc.resolve(&sig, &zero).unwrap();
+    assert!(matches!(rs.p, std::borrow::Cow::Borrowed(_)));
 }
 
 #[test]
@@ -129,12 +261,12 @@ fn the_tutorial_checks_file() {
     let names: Vec<_> = checks
         .scenarios
         .iter()
-        .map(|s| s.name.clone().unwrap())
+        .map(|s| s.scenario.name.clone().unwrap())
         .collect();
     assert_eq!(names, ["rest", "biceps_pulse"]);
     let pulse = &checks.scenarios[1];
-    let sched = pulse.input_schedule.as_ref().unwrap();
-    assert_eq!(sched.breaks, [0.5, 1.5]);
+    let sched = pulse.scenario.input_schedule.as_ref().unwrap();
+    assert_eq!(sched.breaks(), [0.5, 1.5]);
     assert_eq!(sched.value_at(1.0), [0.8, 0.0]);
     assert_eq!(pulse.t.as_ref().unwrap().len(), 301);
     assert_eq!(pulse.x.as_ref().unwrap()[0], model.initial_state);

@@ -27,7 +27,8 @@ fn max_err(x: &[Vec<f64>], reference: &[Vec<f64>]) -> f64 {
 fn paired_runs_match_the_reference() {
     let (checks, compiled) = setup();
     let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
-    let [rest, pulse] = [&checks.scenarios[0], &checks.scenarios[1]];
+    let [rest_ref, pulse_ref] = [&checks.scenarios[0], &checks.scenarios[1]];
+    let [rest, pulse] = [&rest_ref.scenario, &pulse_ref.scenario];
     for (opts, bound) in [
         (
             SimOptions {
@@ -42,8 +43,8 @@ fn paired_runs_match_the_reference() {
         let [a, b] = pair.simulate([rest, pulse], &opts);
         let (a, b) = (a.expect("rest"), b.expect("pulse"));
         assert_eq!(a.t, b.t, "one step sequence");
-        let ea = max_err(&a.x, rest.x.as_ref().unwrap());
-        let eb = max_err(&b.x, pulse.x.as_ref().unwrap());
+        let ea = max_err(&a.x, rest_ref.x.as_ref().unwrap());
+        let eb = max_err(&b.x, pulse_ref.x.as_ref().unwrap());
         assert!(
             ea <= bound && eb <= bound,
             "rtol {}: errors {ea:e}, {eb:e}",
@@ -62,7 +63,7 @@ fn paired_runs_match_the_reference() {
 fn identical_lanes_equal_a_single_run() {
     let (checks, compiled) = setup();
     let mut pair = PairSimulator::new(&compiled).expect("two-lane kernel");
-    let pulse = &checks.scenarios[1];
+    let pulse = &checks.scenarios[1].scenario;
     for opts in [
         SimOptions::default(),
         SimOptions {
@@ -121,7 +122,7 @@ fn implicit_methods_fall_back_to_single_runs() {
         method: Method::Radau5,
         ..SimOptions::default()
     };
-    let [rest, pulse] = [&checks.scenarios[0], &checks.scenarios[1]];
+    let [rest, pulse] = [&checks.scenarios[0].scenario, &checks.scenarios[1].scenario];
     let [a, b] = pair.simulate([rest, pulse], &opts);
     assert_eq!(a.unwrap().x, simulate(&compiled, rest, &opts).unwrap().x);
     assert_eq!(b.unwrap().x, simulate(&compiled, pulse, &opts).unwrap().x);
@@ -139,11 +140,17 @@ fn a_failing_run_does_not_take_its_partner_down() {
         .iter()
         .position(|n| n == "k")
         .unwrap();
-    let good = checks.scenarios[1].clone();
+    let good = checks.scenarios[1].scenario.clone();
     let mut stiff = good.clone();
-    let mut p = stiff.parameter_values.clone().unwrap();
+    let mut p = stiff
+        .parameter_values
+        .as_ref()
+        .unwrap()
+        .as_vector()
+        .unwrap()
+        .to_vec();
     p[k] = 1e9;
-    stiff.parameter_values = Some(p);
+    stiff.parameter_values = Some(p.into());
     let opts = SimOptions {
         max_steps: 2_000,
         ..SimOptions::default()

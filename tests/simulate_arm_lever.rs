@@ -93,13 +93,13 @@ fn trajectories_match_reference_for_each_method() {
                 atol: 1e-12,
                 ..SimOptions::default()
             };
-            let traj = simulate(&compiled, sc, &opts).expect("simulate");
+            let traj = simulate(&compiled, &sc.scenario, &opts).expect("simulate");
             let err = max_traj_error(&traj, sc.x.as_ref().unwrap());
             eprintln!(
                 "{method:?} {:?}: max error {err:.2e}, {:?}",
-                sc.name, traj.stats
+                sc.scenario.name, traj.stats
             );
-            assert!(err < 1e-7, "{method:?} {:?}: error {err}", sc.name);
+            assert!(err < 1e-7, "{method:?} {:?}: error {err}", sc.scenario.name);
         }
     }
 }

@@ -25,12 +25,12 @@ fn trajectory_error(name: &str, method: Method, rtol: f64) -> f64 {
     };
     let mut worst = 0.0f64;
     for sc in &checks.scenarios {
-        let traj =
-            simulate(&compiled, sc, &opts).unwrap_or_else(|e| panic!("{name} {:?}: {e}", sc.name));
+        let traj = simulate(&compiled, &sc.scenario, &opts)
+            .unwrap_or_else(|e| panic!("{name} {:?}: {e}", sc.scenario.name));
         let e = max_err(&traj.x, sc.x.as_ref().unwrap());
         eprintln!(
             "{name} {:?} {method:?} rtol {rtol:e}: max error {e:.2e}, {:?}",
-            sc.name, traj.stats
+            sc.scenario.name, traj.stats
         );
         worst = worst.max(e);
     }

@@ -20,10 +20,16 @@ fn reused_simulator_is_bit_identical_to_fresh_runs() {
     let mut runs = Vec::new();
     // pulse, rest, pulse with a stiffer spring, then the first again: each must match a fresh run
     for (s, stiffness) in [(1, 1.0), (0, 1.0), (1, 1.7), (1, 1.0)] {
-        let mut sc = checks.scenarios[s].clone();
-        let mut p = sc.parameter_values.clone().unwrap();
+        let mut sc = checks.scenarios[s].scenario.clone();
+        let mut p = sc
+            .parameter_values
+            .as_ref()
+            .unwrap()
+            .as_vector()
+            .unwrap()
+            .to_vec();
         p[k] *= stiffness;
-        sc.parameter_values = Some(p);
+        sc.parameter_values = Some(p.into());
         let reused = sim.simulate(&sc, &opts).expect("reused");
         let fresh = simulate(&compiled, &sc, &opts).expect("fresh");
         assert_eq!(reused.t, fresh.t, "scenario {s} x{stiffness}: sample times");
@@ -54,7 +60,7 @@ fn output_selections_match_the_full_outputs() {
     ];
     let selection = compiled.select_outputs(&names).expect("selection");
     assert_eq!(selection.indices(), [2, 0]);
-    let pulse = &checks.scenarios[1];
+    let pulse = &checks.scenarios[1].scenario;
     let opts = SimOptions::default();
     let full = simulate(&compiled, pulse, &opts).expect("full outputs");
     let one = Simulator::new(&compiled)

@@ -9,7 +9,8 @@
 //! below `τ = 0.1` of its candidate `s` and the kernel's result is not used.
 
 use serde_json::json;
-use sinew::import::{Scenario, parse_model};
+use sinew::Scenario;
+use sinew::import::parse_model;
 use sinew::{BuildOptions, CompiledModel, SimOptions, simulate};
 
 const Y1: &str = "Function('y1')(Symbol('t'))";
@@ -114,7 +115,7 @@ fn paired_runs_fall_back_lane_by_lane() {
     let scenario = |s0: f64| Scenario {
         t_span: Some([0.0, 40.0]),
         t_eval: Some(t_eval.clone()),
-        initial_state: Some(vec![s0, 0.0, 0.0]),
+        initial_state: Some(vec![s0, 0.0, 0.0].into()),
         ..Default::default()
     };
     let (a, b) = (scenario(0.0), scenario(8.0));

@@ -7,7 +7,8 @@
 
 use std::sync::Barrier;
 
-use sinew::import::{Scenario, load_checks, load_model};
+use sinew::Scenario;
+use sinew::import::{load_checks, load_model};
 use sinew::ode::{Method, System};
 use sinew::{CompiledModel, ModelSystem, SimOptions, simulate};
 
@@ -52,7 +53,7 @@ fn work(
         }
         bits.extend(mf.output(0).iter().chain(mf.output(1)).map(|v| v.to_bits()));
         bits.extend(ys.output(0).iter().map(|v| v.to_bits()));
-        let schedule = sinew::import::InputSchedule::constant(r.clone());
+        let schedule = sinew::InputSchedule::constant(r.clone());
         let mut sys = ModelSystem::new(model, p, schedule);
         let (mut dx, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
         sys.rhs(*t, x, &mut dx);
@@ -93,14 +94,7 @@ fn one_compiled_model_from_eight_threads_is_bit_identical() {
     let scenarios: Vec<Scenario> = checks
         .scenarios
         .iter()
-        .map(|s| Scenario {
-            t_span: s.t_span,
-            t_eval: s.t_eval.clone(),
-            initial_state: s.initial_state.clone(),
-            parameter_values: s.parameter_values.clone(),
-            input_schedule: s.input_schedule.clone(),
-            ..Default::default()
-        })
+        .map(|s| s.scenario.clone())
         .collect();
     assert_eq!(scenarios.len(), 2);
 

@@ -139,7 +139,7 @@ fn trajectories_match_reference() {
             atol: 1e-12,
             ..SimOptions::default()
         };
-        let traj = simulate(&compiled, sc, &opts).unwrap();
+        let traj = simulate(&compiled, &sc.scenario, &opts).unwrap();
         let reference = sc.x.as_ref().unwrap();
         let err = traj
             .x
@@ -147,6 +147,6 @@ fn trajectories_match_reference() {
             .zip(reference)
             .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
             .fold(0.0, f64::max);
-        assert!(err < 1e-7, "{:?}: max error {err}", sc.name);
+        assert!(err < 1e-7, "{:?}: max error {err}", sc.scenario.name);
     }
 }

@@ -9,12 +9,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 use serde::Deserialize;
-use sinew::import::{InputSchedule, Scenario};
 use sinew::ode::Method;
 use sinew::{
     CompiledModel, Error, InitOptions, OdeModel, OutputSelection, PairSimulator, SimOptions,
     Simulator, Trajectory,
 };
+use sinew::{InputSchedule, Scenario};
 
 /// Everything that can be wrong with a spec, a command line or a shard file.
 #[derive(Debug, thiserror::Error)]
@@ -475,7 +475,7 @@ impl Plan {
             .clone()
             .unwrap_or_else(|| InputSchedule::constant(vec![0.0; model.n_inputs()]));
         schedule
-            .validate(model.n_inputs(), "input_schedule")
+            .validate(&model.input_names)
             .map_err(|e| SweepError::Parse(e.to_string()))?;
         let mut targets = Vec::new();
         for (j, r) in spec.parameters.iter().enumerate() {
@@ -499,6 +499,7 @@ impl Plan {
             rtol: spec.rtol.unwrap_or(defaults.rtol),
             atol: spec.atol.unwrap_or(defaults.atol),
             max_steps: spec.max_steps.unwrap_or(defaults.max_steps),
+            ..defaults
         };
         for (name, v) in [("rtol", options.rtol), ("atol", options.atol)] {
             if !(v.is_finite() && v > 0.0) {
@@ -570,11 +571,11 @@ impl Plan {
         for (t, &v) in self.targets.iter().zip(&self.points[i]) {
             match *t {
                 Target::Parameter(k) => p[k] = v,
-                Target::Level { input, segment } => sched.values[segment][input] = v,
-                Target::Break(k) => sched.breaks[k] = v,
+                Target::Level { input, segment } => sched.values_mut()[segment][input] = v,
+                Target::Break(k) => sched.breaks_mut()[k] = v,
             }
         }
-        sc.parameter_values = Some(p);
+        sc.parameter_values = Some(p.into());
         sc
     }
 
@@ -607,13 +608,13 @@ fn resolve_target(
         let s: usize = seg
             .parse()
             .ok()
-            .filter(|&s| s < schedule.values.len())
+            .filter(|&s| s < schedule.values().len())
             .ok_or_else(|| {
                 invalid(
                     field,
                     format!(
                         "`{name}`: segment `{seg}` is not in 0..{} of the input schedule",
-                        schedule.values.len()
+                        schedule.values().len()
                     ),
                 )
             })?;
@@ -626,13 +627,13 @@ fn resolve_target(
         let b: usize = k
             .parse()
             .ok()
-            .filter(|&b| b < schedule.breaks.len())
+            .filter(|&b| b < schedule.breaks().len())
             .ok_or_else(|| {
                 invalid(
                     field,
                     format!(
                         "`{name}`: break `{k}` is not in 0..{} of the input schedule",
-                        schedule.breaks.len()
+                        schedule.breaks().len()
                     ),
                 )
             })?;
@@ -1027,7 +1028,8 @@ impl Ready<'_> {
         if self.constrained {
             let p = sc
                 .parameter_values
-                .as_deref()
+                .as_ref()
+                .and_then(sinew::Values::as_vector)
                 .unwrap_or(&compiled.parameter_values);
             let key = self.constraint_parameters.iter().map(|&k| p[k]);
             let x0 = match &cache.x0 {
@@ -1042,10 +1044,10 @@ impl Ready<'_> {
                     x0
                 }
             };
-            sc.to_mut().initial_state = Some(x0);
+            sc.to_mut().initial_state = Some(x0.into());
         }
         if let Some(s) = &sc.input_schedule {
-            s.validate(compiled.n_inputs(), "input_schedule")
+            s.validate(&compiled.input_names)
                 .map_err(|e| Error::from(e).to_string())?;
         }
         Ok(sc)
@@ -1083,14 +1085,15 @@ fn finish(
                 row.trajectory = keep(traj.clone());
             }
         }
-        Ok(Err(Error::Integration { message, partial })) => {
-            row.stats = stats(&partial);
-            row.failure = Some(format!("integration failed: {message}"));
-            if plan.keeps_trajectory(i) {
-                row.trajectory = keep(*partial);
+        Ok(Err(e)) => {
+            row.failure = Some(e.to_string());
+            if let Error::Integration { partial, .. } = e {
+                row.stats = stats(&partial);
+                if plan.keeps_trajectory(i) {
+                    row.trajectory = keep(*partial);
+                }
             }
         }
-        Ok(Err(e)) => row.failure = Some(e.to_string()),
     }
     if let Some(m) = &mut row.failure {
         *m = m.replace(['\n', '\r'], " ");

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::error::ImportError;
 use super::json;
 use super::ordered::OrderedMap;
-use super::scenario::Scenario;
+use super::scenario::ReferenceRun;
 use crate::model::OdeModel;
 
 /// The `format` field of a checks file.
@@ -34,9 +34,9 @@ pub struct Checks {
     /// Evaluation points.
     #[serde(default)]
     pub points: Vec<Point>,
-    /// Trajectories.
+    /// Trajectories: each scenario with its reference solution.
     #[serde(default)]
-    pub scenarios: Vec<Scenario>,
+    pub scenarios: Vec<ReferenceRun>,
 }
 
 /// One evaluation point: arguments, float64 values and high-precision reference values.
@@ -130,6 +130,40 @@ impl Checks {
         }
         for (i, s) in self.scenarios.iter().enumerate() {
             s.validate(model, &format!("scenarios[{i}]"))?;
+        }
+        Ok(())
+    }
+}
+
+impl ReferenceRun {
+    /// Checks the scenario against `model` ([`crate::Scenario::validate`]) and the reference
+    /// trajectory's shape (one state row and one value per output for every sample). `field`
+    /// names the run in errors (`scenarios[1]`).
+    pub fn validate(&self, model: &OdeModel, field: &str) -> Result<(), ImportError> {
+        self.scenario
+            .validate(&model.signature())
+            .map_err(|source| ImportError::Scenario {
+                field: field.to_owned(),
+                source,
+            })?;
+        let n = model.states.len();
+        let samples = self.t.as_ref().map(Vec::len);
+        if let (Some(x), Some(ns)) = (&self.x, samples) {
+            shape(&format!("{field}.x"), ns, x.len())?;
+            for (s, row) in x.iter().enumerate() {
+                shape(&format!("{field}.x[{s}]"), n, row.len())?;
+            }
+        }
+        if let (Some(outs), Some(ns)) = (&self.outputs, samples) {
+            for (name, v) in &outs.entries {
+                if model.outputs.iter().all(|(o, _)| o != name) {
+                    return Err(ImportError::invalid(
+                        format!("{field}.outputs.{name}"),
+                        "the model has no such output",
+                    ));
+                }
+                shape(&format!("{field}.outputs.{name}"), ns, v.len())?;
+            }
         }
         Ok(())
     }

@@ -31,6 +31,20 @@ pub enum ImportError {
         /// What serde_json reported.
         message: String,
     },
+    /// A key the format does not have (a misspelt key would otherwise be dropped silently).
+    #[error("unknown key `{key}` at line {line}, column {column}{}; valid keys: {}", crate::names::did_you_mean(suggestion.as_deref()), expected.join(", "))]
+    UnknownKey {
+        /// The key found.
+        key: String,
+        /// The nearest valid key, if one is close.
+        suggestion: Option<String>,
+        /// The keys valid in that object.
+        expected: Vec<String>,
+        /// 1-based line of the key.
+        line: usize,
+        /// 1-based column just after the key.
+        column: usize,
+    },
     /// The `format` field is not the expected one.
     #[error("unsupported format `{found}`: expected `{expected}`")]
     Format {
@@ -173,6 +187,15 @@ pub enum ImportError {
         /// What is wrong.
         message: String,
     },
+    /// A scenario (of a checks file) that does not fit the model.
+    #[error("{field}: {source}")]
+    Scenario {
+        /// The scenario, e.g. `scenarios[1]`.
+        field: String,
+        /// What is wrong.
+        #[source]
+        source: crate::scenario::ScenarioError,
+    },
     /// Evaluation of an imported expression failed.
     #[error("evaluation failed: {0}")]
     Eval(#[from] sinew_sym::SymError),
@@ -180,11 +203,24 @@ pub enum ImportError {
 
 impl ImportError {
     /// Maps a serde_json error to [`ImportError::Json`], keeping its position.
+    /// An unknown key (serde's `deny_unknown_fields` message, which lists the valid keys) becomes
+    /// [`ImportError::UnknownKey`] with the nearest valid key.
     pub(crate) fn json(e: &serde_json::Error) -> ImportError {
         let (line, column) = (e.line(), e.column());
         let full = e.to_string();
         let suffix = format!(" at line {line} column {column}");
         let message = full.strip_suffix(&suffix).unwrap_or(&full).to_owned();
+        if let Some((key, expected)) = unknown_field(&message) {
+            let suggestion =
+                crate::names::nearest(&key, expected.iter().map(String::as_str)).map(str::to_owned);
+            return ImportError::UnknownKey {
+                key,
+                suggestion,
+                expected,
+                line,
+                column,
+            };
+        }
         ImportError::Json {
             line,
             column,
@@ -199,4 +235,18 @@ impl ImportError {
             message: message.into(),
         }
     }
+}
+
+/// The key and the valid keys of serde's "unknown field `k`, expected one of `a`, `b`" (or
+/// "expected `a`", or "there are no fields").
+fn unknown_field(message: &str) -> Option<(String, Vec<String>)> {
+    let rest = message.strip_prefix("unknown field `")?;
+    let (key, rest) = rest.split_once('`')?;
+    let expected = rest
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_owned)
+        .collect();
+    Some((key.to_owned(), expected))
 }

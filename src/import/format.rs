@@ -12,10 +12,16 @@ use crate::model::{OdeModel, Partition};
 /// The `format` field of a model file.
 pub const MODEL_FORMAT: &str = "sympy-ode/1";
 
+/// Every key of a model file; any other is [`ImportError::UnknownKey`].
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawModel {
     format: String,
     name: String,
+    /// Written by the exporter for the record; not read.
+    #[serde(default)]
+    #[allow(dead_code)]
+    sympy_version: Option<String>,
     time: String,
     states: Vec<String>,
     #[serde(default)]
@@ -39,6 +45,7 @@ struct RawModel {
 }
 
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawPartition {
     #[serde(default)]
     independent: Vec<usize>,

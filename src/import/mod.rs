@@ -58,7 +58,7 @@ pub use error::ImportError;
 pub use evaluate::Evaluation;
 pub use format::{MODEL_FORMAT, parse_model};
 pub use ordered::OrderedMap;
-pub use scenario::{InputSchedule, Scenario, load_scenario, parse_scenario};
+pub use scenario::{ReferenceRun, SCENARIO_KEYS, load_scenario, parse_scenario};
 pub use srepr::MAX_DEPTH;
 
 use crate::model::OdeModel;

@@ -13,7 +13,8 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use serde_json::json;
-use sinew::import::{Scenario, load_model, load_scenario};
+use sinew::Scenario;
+use sinew::import::{load_model, load_scenario};
 use sinew::ode::Method;
 use sinew::{
     BuildOptions, CompiledModel, Error, InitOptions, OdeModel, SimOptions, Trajectory,
@@ -226,7 +227,7 @@ fn cmd_simulate(
 ) -> Result<(), Fail> {
     let (model, parse_s) = load(model)?;
     let mut sc = scenario(scen)?;
-    sc.validate(&model, "scenario")?;
+    sc.validate(&model.signature()).map_err(Error::from)?;
     if let Some(t1) = t_end {
         let t0 = sc.t_span.map_or(0.0, |s| s[0]);
         sc.t_span = Some([t0, t1]);
@@ -251,7 +252,15 @@ fn cmd_simulate(
     };
     let (mut traj, err) = match simulate(&compiled, &sc, &opts) {
         Ok(t) => (t, None),
-        Err(Error::Integration { message, partial }) => {
+        Err(e @ Error::Integration { .. }) => {
+            let message = e.to_string();
+            let message = message
+                .strip_prefix("integration failed: ")
+                .unwrap_or(&message)
+                .to_owned();
+            let Error::Integration { partial, .. } = e else {
+                unreachable!()
+            };
             let message = with_cause(&model, &compiled, &sc, &opts, message);
             let mut traj = *partial;
             traj.failure = Some(message.clone());
@@ -377,15 +386,8 @@ fn cmd_eval(model: &Path, points: &Path, out: Option<&Path>) -> Result<(), Fail>
 fn cmd_init(model: &Path, scen: Option<&Path>) -> Result<(), Fail> {
     let (model, _) = load(model)?;
     let sc = scenario(scen)?;
-    sc.validate(&model, "scenario")?;
-    let x0 = sc
-        .initial_state
-        .clone()
-        .unwrap_or_else(|| model.initial_state.clone());
-    let p = sc
-        .parameter_values
-        .clone()
-        .unwrap_or_else(|| model.parameter_values.clone());
+    sc.validate(&model.signature()).map_err(Error::from)?;
+    let (x0, p) = sc.values(&model.signature()).map_err(Error::from)?;
     let x = consistent_state(&model, &x0, &p, InitOptions::default()).map_err(Error::from)?;
     let text = json!({"state_names": model.state_names, "initial_state": x});
     write_out("-", &text.to_string())
@@ -432,7 +434,7 @@ fn cmd_bench(
     let mut sys = sinew::ModelSystem::new(
         &compiled,
         &compiled.parameter_values,
-        sinew::import::InputSchedule::constant(r0.clone()),
+        sinew::InputSchedule::constant(r0.clone()),
     );
     let mut dx = vec![0.0; n];
     let mut jac = vec![0.0; n * n];
@@ -444,7 +446,7 @@ fn cmd_bench(
     let simulate_s = match scen {
         Some(p) => {
             let sc = load_scenario(p)?;
-            sc.validate(&model, "scenario")?;
+            sc.validate(&model.signature()).map_err(Error::from)?;
             // A warm, reused workspace and trajectory (as in a sweep: no allocation per run); the
             // median of 21 runs, with the outputs at every sample and without.
             let median = |outputs: bool| -> Result<(f64, usize), Fail> {
