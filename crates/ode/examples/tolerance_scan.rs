@@ -2,11 +2,11 @@
 //! ROBER, VDPOL, OREGO and POLLU (`common::test_set_problems`) over a range
 //! of tolerances, as in the crate docs' work–precision notes.
 //!
-//! `cargo run --release -p sinew-ode --example tolerance_scan -- [bdf|radau5|rodas5p] [local|calibrated]`
+//! `cargo run --release -p sinew-ode --example tolerance_scan -- [bdf|radau5|rodas5p] [local|scipy-digits]`
 //!
 //! `local` scans rtol 1e-8 … 1e-14 with [`ToleranceMode::Local`] (the
-//! method's own error target); `calibrated` scans the user tolerances 1e-4,
-//! 1e-6, 1e-8 with the default mode. `atol = ratio * rtol` per problem.
+//! method's own error target, the default); `scipy-digits` scans the user
+//! tolerances 1e-4, 1e-6, 1e-8 with [`ToleranceMode::TightenToScipyRadauDigits`]. `atol = ratio * rtol` per problem.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -22,7 +22,7 @@ fn main() {
         _ => Method::Bdf,
     };
     let mode = match args.get(2).map(String::as_str) {
-        Some("calibrated") => ToleranceMode::Calibrated,
+        Some("scipy-digits") => ToleranceMode::TightenToScipyRadauDigits,
         _ => ToleranceMode::Local,
     };
     let problems = test_set_problems();

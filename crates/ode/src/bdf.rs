@@ -179,7 +179,8 @@ impl Bdf {
         }
         ctx.stats.nlu += 1;
         self.lu_c = c;
-        let r = self.lu.factor();
+        // Equilibrated by the error weights of the prediction (see `linalg::equilibrate`).
+        let r = self.lu.factor_equilibrated(&self.scale);
         if r.is_err() {
             self.lu_c = f64::NAN;
         }
@@ -420,10 +421,15 @@ impl Stepper for Bdf {
                 current_jac = true;
             }
             if !converged {
-                if self.last_fail.is_none() {
-                    self.last_fail = Some(Error::ConvergenceFailure { t, h });
+                if matches!(
+                    self.last_fail,
+                    None | Some(Error::ConvergenceFailure { .. })
+                ) {
+                    ctx.newton_failed(t, h)?;
+                    self.last_fail = Some(ctx.convergence_failure(t, h));
+                } else {
+                    ctx.stats.nreject += 1;
                 }
-                ctx.stats.nreject += 1;
                 self.change_d(0.5);
                 self.h_abs *= 0.5;
                 continue;
@@ -438,7 +444,7 @@ impl Stepper for Bdf {
             let error_norm = rms(&self.rhs, &self.scale);
             if error_norm > 1.0 {
                 self.last_fail = None;
-                ctx.stats.nreject += 1;
+                ctx.error_test_failed(t, h)?;
                 let factor = MIN_FACTOR.max(safety * error_norm.powf(-1.0 / (order + 1) as f64));
                 self.change_d(factor);
                 self.h_abs *= factor;

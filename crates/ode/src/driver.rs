@@ -293,6 +293,13 @@ impl Solver {
     }
 }
 
+/// An accepted step shorter than `STALL_RATIO |t|` is short: it moves `t` by
+/// about 4500 ulps, so that its own time label is rounded at the 2e-4 level.
+const STALL_RATIO: f64 = 1e-12;
+/// [`STALL_STEPS`] short steps in a row end the integration
+/// ([`Error::Stalled`]): together they advance `t` by less than `1e-9 |t|`.
+const STALL_STEPS: usize = 1000;
+
 fn fail<M: Stepper>(st: &M, mut sol: Solution, ctx: &Ctx<'_>, error: Error) -> Failure {
     sol.stats = ctx.stats;
     sol.status = Status::Failed;
@@ -329,7 +336,10 @@ fn run<S: System + ?Sized, M: Stepper>(
         has_events: !o.events.is_empty(),
         next_output: f64::INFINITY,
         norm_groups: o.norm_groups,
+        error_fails: 0,
+        newton_fails: 0,
     };
+    let mut short_steps = 0usize;
     // With output times the output's size is known (plus the steps if also requested): one
     // allocation each instead of regrowing while integrating (none for a recycled solution).
     if let Some(te) = &o.t_eval
@@ -380,7 +390,22 @@ fn run<S: System + ?Sized, M: Stepper>(
                 return Err(fail(st, sol, &ctx, e));
             }
             ctx.stats.naccept += 1;
+            ctx.accepted();
             let (ts, te) = (st.t_old(), st.t());
+            if te - ts < STALL_RATIO * te.abs().max(ts.abs()) {
+                short_steps += 1;
+                if short_steps >= STALL_STEPS {
+                    let e = Error::Stalled {
+                        t: te,
+                        h: te - ts,
+                        steps: short_steps,
+                        ratio: STALL_RATIO,
+                    };
+                    return Err(fail(st, sol, &ctx, e));
+                }
+            } else {
+                short_steps = 0;
+            }
             let mut t_stop = te;
             let mut terminal = None;
             if ne > 0 {

@@ -144,7 +144,7 @@ impl<M: ErkMethod> Stepper for Erk<M> {
                     return Ok(());
                 }
                 Decision::Reject(hnew) => {
-                    ctx.stats.nreject += 1;
+                    ctx.error_test_failed(self.t, h)?;
                     self.last_rejected = true;
                     self.h = hnew;
                 }

@@ -25,14 +25,51 @@ pub enum Error {
         /// The limit that was hit.
         max_steps: usize,
     },
-    /// The (simplified) Newton iteration of an implicit method kept failing
-    /// even after repeated step-size reductions.
-    #[error("Newton iteration did not converge at t = {t} (step size {h:e})")]
+    /// The (simplified) Newton iteration of an implicit method failed on
+    /// `failures` consecutive attempts of one step (each retried with a
+    /// smaller step, a fresh Jacobian when the old one was stale), or
+    /// kept failing until the step size reached its floor.
+    #[error(
+        "Newton iteration did not converge at t = {t} ({failures} failures in a row, \
+         last step size {h:e})"
+    )]
     ConvergenceFailure {
         /// Time of the last accepted step.
         t: f64,
         /// The last step size tried (negative when integrating backward).
         h: f64,
+        /// Consecutive Newton failures at `t`.
+        failures: usize,
+    },
+    /// The local error test rejected `failures` consecutive attempts of one
+    /// step: the error estimate does not fall with the step size as it must
+    /// for a smooth solution (a discontinuity, a singularity, or noise in
+    /// the right-hand side).
+    #[error("local error test failed {failures} times in a row at t = {t} (last step size {h:e})")]
+    ErrorTestFailures {
+        /// Time of the last accepted step.
+        t: f64,
+        /// The last step size tried (negative when integrating backward).
+        h: f64,
+        /// Consecutive error-test failures at `t`.
+        failures: usize,
+    },
+    /// `steps` accepted steps in a row were each shorter than `ratio |t|`:
+    /// the integration is creeping (a singularity, or a solution that
+    /// leaves every bound) and would otherwise run until `max_steps`.
+    #[error(
+        "integration stalled: {steps} accepted steps in a row shorter than {ratio:e} |t| up to \
+         t = {t} (last step size {h:e})"
+    )]
+    Stalled {
+        /// Time of the last accepted step.
+        t: f64,
+        /// The last accepted step size (negative when integrating backward).
+        h: f64,
+        /// Consecutive short steps.
+        steps: usize,
+        /// The relative step length below which a step counts as short.
+        ratio: f64,
     },
     /// `System::rhs` (or `System::jacobian`, reported by row) produced a
     /// NaN or infinity, and shrinking the step did not avoid it.

@@ -39,7 +39,8 @@
 //!   `events` ([`EventRecord`]: index, t, x), [`Stats`] (`nfev`, `njev`,
 //!   `nlu`, `naccept`, `nreject`) and [`Status`].
 //! * [`Failure`] — the [`Error`] (`StepSizeTooSmall`, `TooManySteps`,
-//!   `ConvergenceFailure`, `NonFiniteDerivative { component, t }`,
+//!   `ConvergenceFailure`, `ErrorTestFailures`, `Stalled`,
+//!   `NonFiniteDerivative { component, t }`,
 //!   `SingularMatrix`, `BadInput`), the last accepted `t` and `x`, and the
 //!   partial [`Solution`] up to there.
 //!
@@ -84,17 +85,46 @@
 //!
 //! **Tolerances.** Every method accepts a step when the RMS of
 //! `err_i / (atol_i + rtol_i |x_i|)` over its local error estimate is at
-//! most 1. [`Options::tolerance_mode`] sets how the user's pair becomes
-//! that target: [`ToleranceMode::Local`] uses it as given (SciPy's
-//! interpretation, also for RADAU5); [`ToleranceMode::Hairer`] additionally
-//! applies Hairer's RADAU5 transformation `rtol' = 0.1 rtol^(2/3)`; the
-//! default [`ToleranceMode::Calibrated`] scales each implicit method's pair
-//! by a measured factor ([`ToleranceMode::factor_at`]: RADAU5 0.3,
-//! Rodas5P 1e-3, BDF `0.1 sqrt(rtol)`, i.e. `rtol' = 0.1 rtol^1.5`, with
-//! its internal rtol not taken below 1e-13) so that at equal `rtol` all
-//! three score at least the digits of SciPy's Radau on the Test Set
-//! problems below.
+//! most 1, and by default ([`ToleranceMode::Local`]) `rtol`/`atol` are that
+//! target as given, for every method, in Hairer's and SUNDIALS' sense: no
+//! hidden factor. [`ToleranceMode::Hairer`] applies Hairer's RADAU5
+//! transformation `rtol' = 0.1 rtol^(2/3)`; the explicit
+//! [`ToleranceMode::TightenToScipyRadauDigits`] tightens each implicit
+//! method's pair by a measured factor ([`ToleranceMode::factor_at`]) to
+//! reproduce SciPy Radau's digits at its nominal tolerance.
+//! Measured achieved global error over `rtol` with the default
+//! (`tests/stiff_accuracy.rs`, HIRES, VDPOL, ROBER, OREGO, POLLU at rtol
+//! 1e-4, 1e-6, 1e-8, the Test Set's mixed error): RADAU5 4e-4 to 3.6,
+//! Rodas5P 0.01 to 1.1, BDF 0.04 to 135 (OREGO at 1e-8; BDF's local
+//! errors accumulate over its many steps). On E5 (`tests/e5.rs`, atol
+//! 1.7e-24, rtol 1e-4 to 1e-10) the end error is at most 0.67 atol for
+//! RADAU5 and BDF, and 12 atol (rtol 1e-4), 5 atol (1e-6), 0.2 atol below
+//! for Rodas5P. The work–precision table below was measured with the old
+//! calibrated default (now [`ToleranceMode::TightenToScipyRadauDigits`]).
 //!
+//! **Badly scaled problems.** The implicit methods factor their iteration
+//! matrices equilibrated by the error weights, `D^-1 (M/(h γ) - J) D` with
+//! `D = diag(atol + rtol |x|)`, so that the elimination's round-off lands
+//! on each component in proportion to its own tolerance: without it the
+//! rounding of E5's 1e-3 components' increments swamped its 1e-22 ones
+//! (Rodas5P ended a component 52 atol off, i.e. at zero, at every rtol).
+//! A problem can still be ill-conditioned in the rounding of its right-hand
+//! side: E5 conserves `y2 - y3 - y4`, and written with the expanded
+//! `f3 = k1 y1 - k2 y2 y3 - k3 y1 y3 + k4 y4` instead of the Test Set's
+//! `f3 = f2 - f4` its computed derivative breaks the invariant by
+//! `eps k3 y1 y3`, enough to remove y2 or y3 by t = 1e13 in every method
+//! (here and in SciPy); no local error estimate can see that.
+//!
+//! **Giving up.** A step's attempts end with [`Error::ErrorTestFailures`]
+//! after 20 consecutive error-test failures, with
+//! [`Error::ConvergenceFailure`] after 20 consecutive Newton failures, with
+//! [`Error::StepSizeTooSmall`] below Hairer's floor `10 eps |t|`, and a run
+//! ends with [`Error::Stalled`] after 1000 accepted steps in a row shorter
+//! than `1e-12 |t|` (`tests/give_up.rs`: an oscillation needing 1e15 steps
+//! is given up after 1000 steps, 2.6k to 16k right-hand sides, at most
+//! 2.1 ms in a debug build). A chattering discontinuity near `t = 0` (where
+//! the relative floors vanish) still runs until `max_steps`.
+
 //! **RADAU5** follows Hairer's Fortran closely: simplified Newton on the
 //! system transformed by `T^-1 A^-1 T = diag(γ, [[α, -β], [β, α]])` with one
 //! real and one complex `n x n` LU, at most 7 iterations, convergence
@@ -161,8 +191,9 @@
 //! `t = 321.8122`, VDPOL with ε = 1e-6 at `t = 2`, ROBER at `t = 1e11`,
 //! OREGO at `t = 360`, POLLU, 20 species, at `t = 60`), run with
 //! `atol = ratio * rtol`, ratio 1e-4 (HIRES), 1e-10 (ROBER), 1 (VDPOL,
-//! OREGO, POLLU), exact Jacobians, the default
-//! [`ToleranceMode::Calibrated`].
+//! OREGO, POLLU), exact Jacobians, the then-default calibrated mode (now
+//! [`ToleranceMode::TightenToScipyRadauDigits`]), before the equilibrated
+//! factorizations.
 //! Measured in one session, side by side, on the project's 2-core Xeon VM
 //! (`uptime` load average 1.4 at the start of the Rust run, 1.1 at the end
 //! of the SciPy run), 2026-12-13: times by `cargo bench -p sinew-ode

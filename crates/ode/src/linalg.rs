@@ -102,6 +102,28 @@ pub(crate) struct Lu {
     /// `(P b)[k] = b[perm[k]]`.
     perm: Vec<usize>,
     faer: Option<FaerLu<f64>>,
+    /// Equilibration `d` of the last [`Lu::factor_equilibrated`] (empty: none).
+    eq: Vec<f64>,
+}
+
+/// Scale `a` (row-major `n x n`) to `D^-1 a D` with `D = diag(d)`, keeping `d` in `eq`.
+///
+/// Solving `(D^-1 A D) u = D^-1 b`, `x = D u`, measures every unknown in its own
+/// error-weight unit: the rounding of the elimination then lands on each
+/// component in proportion to its own tolerance, not to the largest
+/// component's. Without it, on a problem whose components span many decades
+/// (E5: 1e-3 next to 1e-22), the round-off of the large components' updates
+/// (`eps |dx_large|`) is added to the tiny ones through the pivots and
+/// swamps them.
+fn equilibrate(a: &mut [f64], n: usize, d: &[f64], eq: &mut Vec<f64>) {
+    eq.clear();
+    eq.extend_from_slice(&d[..n]);
+    for i in 0..n {
+        let di = 1.0 / d[i];
+        for j in 0..n {
+            a[i * n + j] *= d[j] * di;
+        }
+    }
 }
 
 impl Lu {
@@ -123,11 +145,24 @@ impl Lu {
             dinv: if use_faer { Vec::new() } else { vec![0.0; n] },
             perm: if use_faer { Vec::new() } else { vec![0; n] },
             faer: use_faer.then(|| FaerLu::new(n)),
+            eq: Vec::new(),
         }
+    }
+
+    /// Factor `D^-1 A D` for `A = self.a`, `D = diag(d)` (positive, finite): later
+    /// solves still solve `A x = b` (see `equilibrate`).
+    pub(crate) fn factor_equilibrated(&mut self, d: &[f64]) -> Result<(), usize> {
+        equilibrate(&mut self.a, self.n, d, &mut self.eq);
+        self.factor_raw()
     }
 
     /// Factor `self.a` in place. `Err(column)` on a zero or non-finite pivot.
     pub(crate) fn factor(&mut self) -> Result<(), usize> {
+        self.eq.clear();
+        self.factor_raw()
+    }
+
+    fn factor_raw(&mut self) -> Result<(), usize> {
         let n = self.n;
         if let Some(f) = &mut self.faer {
             for i in 0..n {
@@ -195,6 +230,19 @@ impl Lu {
 
     /// Solve `A x = b` in place using the factors.
     pub(crate) fn solve(&mut self, b: &mut [f64]) {
+        if self.eq.is_empty() {
+            return self.solve_raw(b);
+        }
+        for (b, d) in b.iter_mut().zip(&self.eq) {
+            *b /= d;
+        }
+        self.solve_raw(b);
+        for (b, d) in b.iter_mut().zip(&self.eq) {
+            *b *= d;
+        }
+    }
+
+    fn solve_raw(&mut self, b: &mut [f64]) {
         let n = self.n;
         if let Some(f) = &mut self.faer {
             for i in 0..n {
@@ -339,6 +387,8 @@ pub(crate) struct ComplexLu {
     pub(crate) im: Vec<f64>,
     piv: Vec<usize>,
     faer: Option<FaerLu<c64>>,
+    /// Equilibration `d` of the last [`ComplexLu::factor_equilibrated`] (empty: none).
+    eq: Vec<f64>,
 }
 
 impl ComplexLu {
@@ -354,11 +404,32 @@ impl ComplexLu {
             im: vec![0.0; n * n],
             piv: vec![0; n],
             faer: use_faer.then(|| FaerLu::new(n)),
+            eq: Vec::new(),
         }
     }
 
-    /// Factor in place. `Err(column)` on a zero or non-finite pivot.
+    /// Factor `D^-1 A D` for `A = self.re + i self.im`, `D = diag(d)` (a real
+    /// scaling, see `equilibrate`); later solves still solve `A x = b`.
+    pub(crate) fn factor_equilibrated(&mut self, d: &[f64]) -> Result<(), usize> {
+        equilibrate(&mut self.re, self.n, d, &mut self.eq);
+        let n = self.n;
+        for i in 0..n {
+            let di = 1.0 / d[i];
+            for j in 0..n {
+                self.im[i * n + j] *= d[j] * di;
+            }
+        }
+        self.factor_raw()
+    }
+
+    /// Factor the matrix in place. `Err(column)` on a zero or non-finite pivot.
+    #[cfg(test)]
     pub(crate) fn factor(&mut self) -> Result<(), usize> {
+        self.eq.clear();
+        self.factor_raw()
+    }
+
+    fn factor_raw(&mut self) -> Result<(), usize> {
         let n = self.n;
         if let Some(f) = &mut self.faer {
             for i in 0..n {
@@ -412,6 +483,21 @@ impl ComplexLu {
 
     /// Solve `A x = b` in place, `b = br + i bi`.
     pub(crate) fn solve(&mut self, br: &mut [f64], bi: &mut [f64]) {
+        if self.eq.is_empty() {
+            return self.solve_raw(br, bi);
+        }
+        for ((r, i), d) in br.iter_mut().zip(bi.iter_mut()).zip(&self.eq) {
+            *r /= d;
+            *i /= d;
+        }
+        self.solve_raw(br, bi);
+        for ((r, i), d) in br.iter_mut().zip(bi.iter_mut()).zip(&self.eq) {
+            *r *= d;
+            *i *= d;
+        }
+    }
+
+    fn solve_raw(&mut self, br: &mut [f64], bi: &mut [f64]) {
         let n = self.n;
         if let Some(f) = &mut self.faer {
             for i in 0..n {
@@ -528,6 +614,48 @@ mod tests {
         for i in 0..3 {
             // Well-conditioned 3x3: round-off only.
             assert!((b[i] - x[i]).abs() < 1e-14);
+        }
+    }
+
+    /// `A = D A' D^-1` with a well-conditioned `A'` and `D = diag(1, 1e-20, 1e5)`:
+    /// equilibrated by `D`, the solve works on `A'` itself, and every component of
+    /// the solution, the 1e-20 one too, comes out to round-off relative to itself.
+    #[test]
+    fn equilibrated_lu_keeps_tiny_components() {
+        let a1 = [4.0, 1.0, -1.0, 2.0, 5.0, 1.0, -1.0, 1.0, 3.0];
+        let d = [1.0, 1e-20, 1e5];
+        let x = [0.7, -3e-20, 2e5];
+        for complex in [false, true] {
+            let mut a = [0.0; 9];
+            for i in 0..3 {
+                for j in 0..3 {
+                    a[i * 3 + j] = d[i] * a1[i * 3 + j] / d[j];
+                }
+            }
+            let mut b: Vec<f64> = (0..3)
+                .map(|i| (0..3).map(|j| a[i * 3 + j] * x[j]).sum())
+                .collect();
+            if complex {
+                let mut lu = ComplexLu::new(3);
+                lu.re.copy_from_slice(&a);
+                lu.im.fill(0.0);
+                lu.factor_equilibrated(&d).unwrap();
+                let mut bi = [0.0; 3];
+                lu.solve(&mut b, &mut bi);
+            } else {
+                let mut lu = Lu::new(3);
+                lu.a.copy_from_slice(&a);
+                lu.factor_equilibrated(&d).unwrap();
+                lu.solve(&mut b);
+            }
+            for i in 0..3 {
+                // cond(A') ~ 3: a few ulps relative to each component.
+                assert!(
+                    ((b[i] - x[i]) / x[i]).abs() < 1e-14,
+                    "{complex} {i}: {}",
+                    b[i]
+                );
+            }
         }
     }
 

@@ -69,32 +69,38 @@ impl Method {
 /// error estimate is held to.
 ///
 /// Every method estimates the local error of a step and accepts the step
-/// when the RMS of `err_i / (atol_i + rtol_i |x_i|)` is at most 1. The
-/// estimators differ in how much *global* accuracy that buys: RADAU5 and
-/// Rodas5P estimate the error of a lower-order companion solution but
-/// advance the higher-order one (local extrapolation), so they deliver more
-/// digits than `rtol` promises; BDF estimates the error of the solution it
-/// advances, and the errors of its many short steps accumulate.
+/// when the RMS of `err_i / (atol_i + rtol_i |x_i|)` is at most 1. By
+/// default ([`ToleranceMode::Local`]) that is the whole story, for every
+/// method: `rtol` and `atol` are the local error target as given, in
+/// Hairer's and SUNDIALS' sense, with no hidden factor. The achieved global
+/// error then differs from method to method (RADAU5 and Rodas5P advance the
+/// higher-order solution of an embedded pair and land below the tolerance;
+/// BDF's errors of many short steps accumulate): the ratios measured on the
+/// Test Set problems are in the crate docs. The other modes change the
+/// target on purpose and say so in their name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ToleranceMode {
-    /// Default. The implicit methods scale both tolerances by a measured
-    /// factor per method (see [`ToleranceMode::factor_at`]) so that at
-    /// equal `rtol` they deliver at least the significant digits of SciPy's
-    /// `Radau` on the Test Set problems HIRES, ROBER, VDPOL, OREGO and
-    /// POLLU (the crate's work-precision table): RADAU5 and Rodas5P by a
-    /// fixed factor, BDF by `rtol' = 0.1 rtol^1.5` down to `1e-13`. The
-    /// explicit methods use the tolerances as given (factor 1).
+    /// Default. The tolerances are the local error target of every method,
+    /// as given (SciPy's and SUNDIALS' interpretation; [`Method::Bdf`] then
+    /// follows SciPy's `BDF` step for step, up to the rounding of its step,
+    /// see the crate docs).
     #[default]
-    Calibrated,
-    /// The tolerances are the local error target of every method, as given
-    /// (SciPy's interpretation; [`Method::Bdf`] then follows SciPy's `BDF`
-    /// step for step, up to the rounding of its step, see the crate docs).
     Local,
     /// As [`ToleranceMode::Local`], except that RADAU5 applies Hairer's
     /// transformation `rtol' = 0.1 rtol^(2/3)`, `atol' = rtol' atol / rtol`
-    /// (Hairer & Wanner II, §IV.8: looser than `rtol` below `1e-3`, tighter
-    /// above). Other methods are unaffected.
+    /// (Hairer & Wanner II, §IV.8, the default of Hairer's Fortran code:
+    /// looser than `rtol` below `1e-3`, tighter above). Other methods are
+    /// unaffected.
     Hairer,
+    /// Tighten the implicit methods' internal tolerances by a measured
+    /// factor per method (see [`ToleranceMode::factor_at`]) so that at equal
+    /// `rtol` they deliver at least the significant digits of SciPy's
+    /// `Radau` on the Test Set problems HIRES, ROBER, VDPOL, OREGO and POLLU:
+    /// RADAU5 by `0.1`, Rodas5P by `1e-3`, BDF by `rtol' = 0.1 rtol^1.5`
+    /// down to `1e-13`. The explicit methods use the tolerances as given.
+    /// A run in this mode costs what the tighter tolerance costs: choose it
+    /// only to reproduce another library's digits at its nominal tolerance.
+    TightenToScipyRadauDigits,
 }
 
 impl ToleranceMode {
@@ -102,45 +108,34 @@ impl ToleranceMode {
     /// this mode (RADAU5's `Hairer` transformation is not a plain factor and
     /// is applied by the method itself; this returns 1 for it).
     ///
-    /// Calibrated factors were measured (`benches/work_precision.rs` and
-    /// `benches/scipy_reference.py`, results in the crate docs) as the
-    /// largest of `1, 0.5, 0.3, 10^-k` meeting the digit target with a lead
-    /// of at least 0.2 digit (room for floating-point differences between
-    /// platforms) on HIRES, ROBER, VDPOL, OREGO and POLLU at rtol `1e-6`
-    /// and `1e-8`:
-    /// RADAU5 `0.1` (POLLU at `1e-6` needs it: `0.3` falls 0.9 digit short
-    /// of SciPy there, in a run of 34 steps; on HIRES, ROBER and VDPOL `0.3`
-    /// sufficed), Rodas5P `1e-3` (VDPOL needs it; HIRES and ROBER alone
-    /// would need `1e-1`).
-    /// BDF's factor depends on the tolerance, so this returns its value at
-    /// `rtol = 1e-6` (`1e-4`); see [`ToleranceMode::factor_at`].
+    /// The factors of [`ToleranceMode::TightenToScipyRadauDigits`] were
+    /// measured (`benches/work_precision.rs` and `benches/scipy_reference.py`)
+    /// as the largest of `1, 0.5, 0.3, 10^-k` meeting SciPy Radau's digits
+    /// with a lead of at least 0.2 digit on HIRES, ROBER, VDPOL, OREGO and
+    /// POLLU at rtol `1e-6` and `1e-8`: RADAU5 `0.1` (POLLU at `1e-6`),
+    /// Rodas5P `1e-3` (VDPOL). BDF's factor depends on the tolerance, so this
+    /// returns its value at `rtol = 1e-6` (`1e-4`); see
+    /// [`ToleranceMode::factor_at`].
     pub fn factor(self, method: Method) -> f64 {
         match (self, method) {
-            (ToleranceMode::Calibrated, Method::Radau5) => RADAU5_FACTOR,
-            (ToleranceMode::Calibrated, Method::Rodas5P) => RODAS5P_FACTOR,
-            (ToleranceMode::Calibrated, Method::Bdf) => bdf_factor(1e-6),
+            (ToleranceMode::TightenToScipyRadauDigits, Method::Radau5) => RADAU5_FACTOR,
+            (ToleranceMode::TightenToScipyRadauDigits, Method::Rodas5P) => RODAS5P_FACTOR,
+            (ToleranceMode::TightenToScipyRadauDigits, Method::Bdf) => bdf_factor(1e-6),
             _ => 1.0,
         }
     }
-}
 
-impl ToleranceMode {
     /// The factor actually applied to `method`'s tolerances when the
     /// smallest positive component of the user's `rtol` is `rtol_min`:
-    /// [`ToleranceMode::factor`] for every method but BDF. Calibrated BDF
-    /// runs at the internal `rtol' = 0.1 rtol^1.5` (factor
-    /// `0.1 sqrt(rtol)`), floored at `1e-13` and never looser than the
-    /// user's. A multistep method without local extrapolation gains only
-    /// about 0.8 digit per decade of its own tolerance, while SciPy's Radau
-    /// gains about 1.2 per decade of `rtol`, so no fixed factor serves both
-    /// `1e-6` and `1e-8`. The power law gives BDF SciPy Radau's digits on
-    /// HIRES, ROBER, VDPOL, OREGO and POLLU at both, with a lead of at
-    /// least 0.15 digit (OREGO at `1e-8`; 0.3 on the others; measured in
-    /// the crate docs); it needs internal rtols of `1e-10` at
-    /// `1e-6` (ROBER: `1e-9` falls 0.01 digit short) and `1e-13` at `1e-8`
-    /// (ROBER and VDPOL: `1e-12` falls 0.2 and 0.4 short).
+    /// [`ToleranceMode::factor`] for every method but BDF, which in
+    /// [`ToleranceMode::TightenToScipyRadauDigits`] runs at the internal
+    /// `rtol' = 0.1 rtol^1.5` (factor `0.1 sqrt(rtol)`), floored at `1e-13`
+    /// and never looser than the user's (a multistep method without local
+    /// extrapolation gains about 0.8 digit per decade of its own tolerance,
+    /// SciPy's Radau about 1.2 per decade of `rtol`, so no fixed factor
+    /// serves both `1e-6` and `1e-8`).
     pub fn factor_at(self, method: Method, rtol_min: f64) -> f64 {
-        if self == ToleranceMode::Calibrated && method == Method::Bdf {
+        if self == ToleranceMode::TightenToScipyRadauDigits && method == Method::Bdf {
             bdf_factor(rtol_min)
         } else {
             self.factor(method)
@@ -148,8 +143,8 @@ impl ToleranceMode {
     }
 }
 
-/// Calibrated BDF's factor at the user's smallest rtol `rtol_min`
-/// (see [`ToleranceMode::factor_at`]).
+/// BDF's factor in [`ToleranceMode::TightenToScipyRadauDigits`] at the
+/// user's smallest rtol `rtol_min` (see [`ToleranceMode::factor_at`]).
 fn bdf_factor(rtol_min: f64) -> f64 {
     if !(rtol_min.is_finite() && rtol_min > 0.0) {
         return 1.0;
@@ -158,16 +153,14 @@ fn bdf_factor(rtol_min: f64) -> f64 {
     f.max(BDF_RTOL_FLOOR / rtol_min).min(1.0)
 }
 
-/// Smallest internal rtol to which BDF's calibrated factor takes the user's:
-/// BDF completes the Test Set problems down to `1e-14` (VDPOL 12.2 digits),
-/// with rejected steps multiplying below `1e-13`.
+/// Smallest internal rtol to which [`ToleranceMode::TightenToScipyRadauDigits`]
+/// takes BDF's.
 const BDF_RTOL_FLOOR: f64 = 1e-13;
-/// `a` of BDF's calibrated `rtol' = a rtol^1.5`.
+/// `a` of BDF's `rtol' = a rtol^1.5` in [`ToleranceMode::TightenToScipyRadauDigits`].
 const BDF_FACTOR_SCALE: f64 = 0.1;
-
-/// Calibrated tolerance factor of RADAU5 (see [`ToleranceMode::factor`]).
+/// RADAU5's factor in [`ToleranceMode::TightenToScipyRadauDigits`].
 const RADAU5_FACTOR: f64 = 0.1;
-/// Calibrated tolerance factor of Rodas5P (see [`ToleranceMode::factor`]).
+/// Rodas5P's factor in [`ToleranceMode::TightenToScipyRadauDigits`].
 const RODAS5P_FACTOR: f64 = 1e-3;
 
 /// A tolerance, either one value for all components or one per component.
@@ -309,7 +302,7 @@ pub struct Options {
     /// Absolute tolerance (default `1e-9`).
     pub atol: Tolerance,
     /// How `rtol`/`atol` map to each method's local error target (default
-    /// [`ToleranceMode::Calibrated`]).
+    /// [`ToleranceMode::Local`]: as given, for every method).
     pub tolerance_mode: ToleranceMode,
     /// Initial step size; `None` lets the method choose (Hairer's `hinit`
     /// for identity mass matrices, `1e-6` otherwise). Used again at every
@@ -443,8 +436,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bdf_factor_follows_the_power_law_down_to_the_floor() {
-        let c = ToleranceMode::Calibrated;
+    fn scipy_digits_bdf_factor_follows_the_power_law_down_to_the_floor() {
+        let c = ToleranceMode::TightenToScipyRadauDigits;
         // Factors are 0.1 sqrt(rtol) or exact quotients: compare to 1e-12 relative.
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
         // rtol' = 0.1 rtol^1.5: 1e-4 -> 1e-7, 1e-6 -> 1e-10, 1e-8 -> 1e-13.

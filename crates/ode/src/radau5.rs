@@ -208,8 +208,9 @@ impl Radau5 {
             }
         }
         ctx.stats.nlu += 2;
-        self.e1.factor()?;
-        self.e2.factor()?;
+        // Equilibrated by the error weights at the step start (see `linalg::equilibrate`).
+        self.e1.factor_equilibrated(&self.scal)?;
+        self.e2.factor_equilibrated(&self.scal)?;
         self.h_lu = h;
         Ok(())
     }
@@ -517,15 +518,16 @@ impl Stepper for Radau5 {
                 Err(fail) => {
                     let factor = match fail {
                         Failed::Newton(f) => {
-                            self.last_fail = Some(Error::ConvergenceFailure { t: self.t, h });
+                            ctx.newton_failed(self.t, h)?;
+                            self.last_fail = Some(ctx.convergence_failure(self.t, h));
                             f
                         }
                         Failed::NonFinite(e) => {
                             self.last_fail = Some(e);
+                            ctx.stats.nreject += 1;
                             0.5
                         }
                     };
-                    ctx.stats.nreject += 1;
                     self.reject = true;
                     self.h = h * factor;
                     if !self.caljac {
@@ -604,7 +606,7 @@ impl Stepper for Radau5 {
             // Error test failed.
             self.last_fail = None;
             self.reject = true;
-            ctx.stats.nreject += 1;
+            ctx.error_test_failed(self.t, h)?;
             self.h = if self.first { 0.1 * h } else { hnew };
             if !self.caljac {
                 self.need_jac = true;

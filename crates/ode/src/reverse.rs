@@ -89,7 +89,22 @@ pub(crate) fn unreverse_failure(mut f: Failure) -> Failure {
     f.error = match f.error {
         Error::StepSizeTooSmall { t, h } => Error::StepSizeTooSmall { t: -t, h: -h },
         Error::TooManySteps { t, max_steps } => Error::TooManySteps { t: -t, max_steps },
-        Error::ConvergenceFailure { t, h } => Error::ConvergenceFailure { t: -t, h: -h },
+        Error::ConvergenceFailure { t, h, failures } => Error::ConvergenceFailure {
+            t: -t,
+            h: -h,
+            failures,
+        },
+        Error::ErrorTestFailures { t, h, failures } => Error::ErrorTestFailures {
+            t: -t,
+            h: -h,
+            failures,
+        },
+        Error::Stalled { t, h, steps, ratio } => Error::Stalled {
+            t: -t,
+            h: -h,
+            steps,
+            ratio,
+        },
         Error::NonFiniteDerivative { component, t } => {
             Error::NonFiniteDerivative { component, t: -t }
         }

@@ -201,6 +201,8 @@ pub(crate) struct Rodas5P {
     jac: Vec<f64>,
     mass: Mass,
     lu: Lu,
+    /// Error weights `atol + rtol |x|` at the step start: the equilibration of `lu`.
+    eq: Vec<f64>,
     /// A state-dependent mass: integrate the explicit form
     /// `x' = g(t, x) = M(t, x)^-1 f(t, x)` (see the module docs).
     explicit_form: bool,
@@ -241,6 +243,7 @@ impl Rodas5P {
             jac: vec![0.0; n * n],
             mass: Mass::new(n),
             lu: Lu::new(n),
+            eq: v(),
             explicit_form: false,
             mlu: None,
             dm: Vec::new(),
@@ -345,7 +348,13 @@ impl Rodas5P {
             }
         }
         ctx.stats.nlu += 1;
-        self.lu.factor()
+        // Equilibrated by the error weights at the step start (see `linalg::equilibrate`):
+        // without it, on E5 (components 1e-3 next to 1e-22, atol 1.7e-24) the round-off of
+        // the large components' stage increments ends y2 and y3 50 atol off at rtol 1e-6.
+        for i in 0..n {
+            self.eq[i] = ctx.atol[i] + ctx.rtol[i] * self.x[i].abs();
+        }
+        self.lu.factor_equilibrated(&self.eq)
     }
 }
 
@@ -596,7 +605,7 @@ impl Stepper for Rodas5P {
                 return Ok(());
             }
             self.last_fail = None;
-            ctx.stats.nreject += 1;
+            ctx.error_test_failed(self.t, h)?;
             self.h = if self.first && self.reject {
                 0.1 * h
             } else {

@@ -32,7 +32,22 @@ pub(crate) struct Ctx<'a> {
     pub(crate) next_output: f64,
     /// Interleaved independent systems in the state ([`crate::Options::norm_groups`]).
     pub(crate) norm_groups: usize,
+    /// Consecutive error-test failures of the step being attempted.
+    pub(crate) error_fails: usize,
+    /// Consecutive Newton failures of the step being attempted.
+    pub(crate) newton_fails: usize,
 }
+
+/// Consecutive error-test failures of one step that end the integration
+/// ([`Error::ErrorTestFailures`]). Each failure shrinks the step by up to 8–10
+/// (RADAU5, DOPRI5) or 5 (BDF, Rodas5P), so 20 span at least 14 decades of
+/// step size; CVODE stops after 7 (its `maxnef`), with smaller reductions.
+pub(crate) const MAX_ERROR_FAILS: usize = 20;
+/// Consecutive Newton failures of one step that end the integration
+/// ([`Error::ConvergenceFailure`]): each halves the step at least (20: six
+/// decades), and the Jacobian is refreshed after the first; CVODE stops
+/// after 10 (its `maxncf`).
+pub(crate) const MAX_NEWTON_FAILS: usize = 20;
 
 impl Ctx<'_> {
     /// Whether the driver will interpolate inside the accepted step ending at `t_new`: with
@@ -56,6 +71,47 @@ impl Ctx<'_> {
             Some(component) => Err(Error::NonFiniteDerivative { component, t }),
             None => Ok(()),
         }
+    }
+
+    /// Record an error-test failure of a step of size `h` from `t`:
+    /// [`Error::ErrorTestFailures`] when it is the [`MAX_ERROR_FAILS`]th in a row.
+    pub(crate) fn error_test_failed(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        self.stats.nreject += 1;
+        self.error_fails += 1;
+        if self.error_fails >= MAX_ERROR_FAILS {
+            return Err(Error::ErrorTestFailures {
+                t,
+                h,
+                failures: self.error_fails,
+            });
+        }
+        Ok(())
+    }
+
+    /// Record a Newton failure of a step of size `h` from `t`:
+    /// [`Error::ConvergenceFailure`] when it is the [`MAX_NEWTON_FAILS`]th in a row.
+    pub(crate) fn newton_failed(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        self.stats.nreject += 1;
+        self.newton_fails += 1;
+        if self.newton_fails >= MAX_NEWTON_FAILS {
+            return Err(self.convergence_failure(t, h));
+        }
+        Ok(())
+    }
+
+    /// [`Error::ConvergenceFailure`] at `t` with the failures counted so far.
+    pub(crate) fn convergence_failure(&self, t: f64, h: f64) -> Error {
+        Error::ConvergenceFailure {
+            t,
+            h,
+            failures: self.newton_fails,
+        }
+    }
+
+    /// Reset the failure counts after an accepted step.
+    pub(crate) fn accepted(&mut self) {
+        self.error_fails = 0;
+        self.newton_fails = 0;
     }
 
     /// Count one step attempt at last accepted time `t`.

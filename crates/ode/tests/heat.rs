@@ -2,7 +2,7 @@
 //! equation by the method of lines, whose semi-discrete solution is known
 //! exactly (an eigenvector of the discrete Laplacian).
 
-use sinew_ode::{Method, Options, Solver, System, ToleranceMode};
+use sinew_ode::{Method, Options, Solver, System};
 
 struct Heat {
     n: usize,
@@ -56,13 +56,9 @@ fn heat(n: usize) {
     let mut solver = Solver::new(n);
     for m in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
         let rtol = 1e-6;
-        let mut o = Options::new(m).rtol(rtol).atol(1e-9);
-        if m == Method::Bdf {
-            // The step bound below checks stiffness handling at this rtol;
-            // BDF's calibrated tolerance (0.1 rtol^1.5) tightens it to
-            // 1e-10, where accuracy, not stability, sets the steps.
-            o = o.tolerance_mode(ToleranceMode::Local);
-        }
+        // The default mode: the tolerances as given (the step bound below
+        // checks stiffness handling at this rtol).
+        let o = Options::new(m).rtol(rtol).atol(1e-9);
         let sol = solver.solve(&mut Heat { n }, 0.0, t1, &u0, &o).unwrap();
         let err = sol
             .last_state()

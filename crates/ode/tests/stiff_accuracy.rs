@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use sinew_ode::{Method, Options, Solution, solve};
+use sinew_ode::{Method, Options, Solution, ToleranceMode, solve};
 
 /// The Test Set problem called `name` (`common::test_set_problems`).
 fn problem(name: &str) -> Problem {
@@ -16,16 +16,19 @@ fn problem(name: &str) -> Problem {
         .expect("a Test Set problem")
 }
 
-fn run(name: &str, method: Method, rtol: f64) -> (f64, Solution) {
+fn run(name: &str, method: Method, rtol: f64, mode: ToleranceMode) -> (f64, Solution) {
     let p = problem(name);
-    let o = Options::new(method).rtol(rtol).atol(rtol * p.ratio);
+    let o = Options::new(method)
+        .rtol(rtol)
+        .atol(rtol * p.ratio)
+        .tolerance_mode(mode);
     let sol = solve(&mut *(p.make)(), 0.0, p.t1, p.y0, &o).unwrap();
     (scd(sol.last_state().unwrap(), p.reference, p.ratio), sol)
 }
 
-fn check(method: Method, name: &str, margins: [f64; 3]) {
-    for (k, rtol) in [1e-4, 1e-6, 1e-8].into_iter().enumerate() {
-        let (d, sol) = run(name, method, rtol);
+fn check(method: Method, name: &str, margin: f64) {
+    for rtol in [1e-4, 1e-6, 1e-8] {
+        let (d, sol) = run(name, method, rtol, ToleranceMode::Local);
         let s = sol.stats;
         println!(
             "{} {method:?} rtol {rtol:e}: scd {d:.2} steps {} rej {} nfev {} njev {} nlu {}",
@@ -33,53 +36,49 @@ fn check(method: Method, name: &str, margins: [f64; 3]) {
         );
         if std::env::var("MEASURE").is_err() {
             assert!(
-                d >= -rtol.log10() - margins[k],
+                d >= -rtol.log10() - margin,
                 "{name} {method:?} rtol {rtol}: scd {d}"
             );
         }
     }
 }
 
-// Margins (digits below the promised -log10(rtol), for rtol 1e-4, 1e-6,
-// 1e-8): measured scd (printed by `MEASURE=1 cargo test --test
-// stiff_accuracy -- --nocapture`) minus 0.5 digit of slack against
-// floating-point differences between platforms, floored at zero. Measured
-// with the default `ToleranceMode::Calibrated`:
-//   Radau5  HIRES 6.47 7.95 10.47 | VDPOL 6.76 9.87 12.15 | ROBER 7.72 10.42 12.37
-//           OREGO 6.47 8.48 10.94 | POLLU 4.04 7.67 11.25
-//   Rodas5P HIRES 7.70 10.11 11.80 | VDPOL 7.27 9.25 11.24 | ROBER 7.50 9.38 11.33
-//           OREGO 7.47 9.63 11.74 | POLLU 8.06 9.49 11.87
-//   Bdf     HIRES 5.99 8.67 11.23 | VDPOL 5.95 8.84 11.47 | ROBER 6.05 8.46 10.88
-//           OREGO 4.95 7.47 9.96 | POLLU 6.40 9.02 11.46
-// Every case meets the promise; only RADAU5 on POLLU at 1e-4 is within 0.5
-// digit of it (a run of 22 steps whose error depends on where they fall:
-// 4.0 to 5.5 digits for initial steps from 1e-12 to 1e-5), hence its margin.
+// The default `ToleranceMode::Local`: rtol and atol are the local error
+// target as given. Measured scd (printed by `MEASURE=1 cargo test --test
+// stiff_accuracy -- --nocapture`) at rtol 1e-4, 1e-6, 1e-8:
+//   Radau5  HIRES 5.29 7.27 9.30 | VDPOL 6.36 8.63 10.93 | ROBER 6.01 9.45 11.44
+//           OREGO 4.84 7.28 9.69 | POLLU 3.44 5.59 8.12
+//   Rodas5P HIRES 3.97 6.73 9.11 | VDPOL 4.69 6.47 8.25 | ROBER 5.09 6.61 8.43
+//           OREGO 4.46 6.26 8.59 | POLLU 5.92 7.79 8.59
+//   Bdf     HIRES 3.03 5.08 7.32 | VDPOL 3.29 5.00 7.14 | ROBER 3.64 5.25 6.90
+//           OREGO 2.75 4.18 5.87 | POLLU 4.40 5.71 7.67
+// The global error relative to the tolerance, 10^(-log10(rtol) - scd): RADAU5
+// 4e-4 to 3.6 (POLLU at 1e-4, a run of 16 steps), Rodas5P 0.01 to 1.1, BDF
+// 0.04 to 135 (OREGO at 1e-8: a multistep method's local errors of many steps
+// accumulate). Each method's margin is its largest shortfall below
+// -log10(rtol) plus 0.5 digit of slack for floating-point differences
+// between platforms.
 
 const PROBLEMS: [&str; 5] = ["hires", "vdpol", "rober", "orego", "pollu"];
 
 #[test]
 fn radau5_test_set() {
     for name in PROBLEMS {
-        let m = if name == "pollu" {
-            [0.46, 0.0, 0.0]
-        } else {
-            [0.0; 3]
-        };
-        check(Method::Radau5, name, m);
+        check(Method::Radau5, name, 0.56 + 0.5);
     }
 }
 
 #[test]
 fn rodas5p_test_set() {
     for name in PROBLEMS {
-        check(Method::Rodas5P, name, [0.0; 3]);
+        check(Method::Rodas5P, name, 0.03 + 0.5);
     }
 }
 
 #[test]
 fn bdf_test_set() {
     for name in PROBLEMS {
-        check(Method::Bdf, name, [0.0; 3]);
+        check(Method::Bdf, name, 2.13 + 0.5);
     }
 }
 
@@ -88,7 +87,7 @@ fn bdf_test_set() {
 const SCIPY_RADAU_SCD: &str = include_str!("data/scipy_radau_scd.csv");
 
 #[test]
-fn implicit_methods_reach_scipy_radau_digits() {
+fn tighten_to_scipy_radau_digits_reaches_scipy_radau_digits() {
     let mut rows = 0;
     for line in SCIPY_RADAU_SCD.lines() {
         if line.starts_with('#') || line.starts_with("problem") || line.is_empty() {
@@ -100,9 +99,9 @@ fn implicit_methods_reach_scipy_radau_digits() {
         let scipy: f64 = f[2].parse().unwrap();
         rows += 1;
         for method in [Method::Radau5, Method::Rodas5P, Method::Bdf] {
-            let (d, _) = run(name, method, rtol);
+            let (d, _) = run(name, method, rtol, ToleranceMode::TightenToScipyRadauDigits);
             println!("{name} {method:?} rtol {rtol:e}: scd {d:.2} vs SciPy Radau {scipy:.2}");
-            // No slack: the calibration (`ToleranceMode::factor_at`) leaves
+            // No slack: the mode's factors (`ToleranceMode::factor_at`) leave
             // a measured lead of at least 0.15 digit (BDF, OREGO, 1e-8; next
             // Rodas5P, VDPOL, 1e-8, 0.26), room for floating-point
             // differences between platforms.

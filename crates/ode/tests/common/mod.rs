@@ -657,3 +657,106 @@ impl System for Plei {
         }
     }
 }
+
+/// E5, chemical pyrolysis (Test Set for IVP Solvers, e5.f; stiff DETEST), t in [0, 1e13]:
+/// components from 1.76e-3 down to about 1e-291, run at the Test Set's absolute tolerance
+/// [`E5_ATOL`].
+pub struct E5;
+pub const E5_T1: f64 = 1e13;
+pub const E5_Y0: [f64; 4] = [1.76e-3, 0.0, 0.0, 0.0];
+/// The Test Set's absolute tolerance for E5 (e5.pdf: `atol = 1.7e-24`).
+pub const E5_ATOL: f64 = 1.7e-24;
+const E5_K1: f64 = 7.89e-10;
+const E5_K2: f64 = 1.13e9;
+const E5_K3: f64 = 1.1e7;
+const E5_K4: f64 = 1.13e3;
+/// Reference at t = 1e13, as published in e5.f, subroutine `solut` (RADAU in extended
+/// precision, uround 1.01e-19, rtol = h0 = 1.1e-18, atol 1.1e-40). y4 decays like
+/// `exp(-1130 t)` once y1 is gone and is 0; `y2 - y3` (1.3e-25, 0.08 atol) is the
+/// reference's own drift of the invariant `y2 - y3 - y4 = 0`, well inside the tolerance.
+pub const E5_REF: [f64; 4] = [
+    0.1152903278711829e-290,
+    0.8867655517642120e-22,
+    0.8854814626268838e-22,
+    0.0,
+];
+/// E5's four reaction rates (e5.f's `prod1`, `prod3`, `prod2`, `prod4` in this order).
+fn e5_products(y: &[f64]) -> [f64; 4] {
+    [
+        E5_K1 * y[0],
+        E5_K2 * y[1] * y[2],
+        E5_K3 * y[0] * y[2],
+        E5_K4 * y[3],
+    ]
+}
+
+impl System for E5 {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], f: &mut [f64]) {
+        // As e5.f writes it: `f3 = f2 - f4` keeps the rounding of
+        // `d(y2 - y3 - y4)/dt` (zero exactly) at eps |f3| rather than eps K3 y1 y3.
+        let [prod1, prod2, prod3, prod4] = e5_products(y);
+        f[0] = -prod1 - prod3;
+        f[1] = prod1 - prod2;
+        f[3] = prod3 - prod4;
+        f[2] = f[1] - f[3];
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
+        let a = -E5_K1 - E5_K3 * y[2];
+        let b = -E5_K2 * y[2];
+        let c = -E5_K3 * y[0];
+        let d = -E5_K2 * y[1];
+        j.copy_from_slice(&[
+            a,
+            0.0,
+            c,
+            0.0,
+            E5_K1,
+            b,
+            d,
+            0.0,
+            E5_K1 - E5_K3 * y[2],
+            b,
+            d + c,
+            E5_K4,
+            -a - E5_K1,
+            0.0,
+            -c,
+            -E5_K4,
+        ]);
+        true
+    }
+}
+
+/// [`E5`] with the third equation expanded, `f3 = prod1 - prod2 - prod3 + prod4`, as a
+/// symbolic front end writes it: the rounding of `d(y2 - y3 - y4)/dt` is then
+/// `eps K3 y1 y3`, not `eps |f3|`.
+pub struct E5Expanded;
+impl System for E5Expanded {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], f: &mut [f64]) {
+        let [prod1, prod2, prod3, prod4] = e5_products(y);
+        f[0] = -prod1 - prod3;
+        f[1] = prod1 - prod2;
+        f[2] = prod1 - prod2 - prod3 + prod4;
+        f[3] = prod3 - prod4;
+    }
+    fn jacobian(&mut self, t: f64, y: &[f64], j: &mut [f64]) -> bool {
+        E5.jacobian(t, y, j)
+    }
+}
+
+/// [`E5`] without its Jacobian: the solvers' forward differences.
+pub struct E5NumJac;
+impl System for E5NumJac {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]) {
+        E5.rhs(t, y, f)
+    }
+}
