@@ -14,6 +14,12 @@ pub enum Error {
     /// A symbolic operation failed.
     #[error(transparent)]
     Sym(#[from] sinew_sym::SymError),
+    /// Assembling a multibody system or forming its equations failed.
+    #[error(transparent)]
+    Mech(#[from] sinew_mech::MechError),
+    /// Building a musculotendon or pathway failed.
+    #[error(transparent)]
+    Bio(#[from] sinew_bio::BioError),
     /// Making the initial state consistent failed.
     #[error(transparent)]
     Init(#[from] crate::init::InitError),

@@ -1,10 +1,13 @@
 //! Models built natively (with `sinew-mech` and `sinew-bio`) turned into an [`OdeModel`].
 //!
-//! The pieces are expression ids of one arena; [`OdeModel::from_parts`] takes the arena back from
-//! the mechanics `World` and checks the shapes and that every expression depends only on the
-//! declared time, states, inputs and parameters (the same checks the SymPy importer makes).
+//! The usual way is [`OdeModel::from_system`]: the [`EquationsOfMotion`] a
+//! [`System`](sinew_mech::System) formed, the world's arena, and the default values by name. The
+//! lower-level [`OdeModel::from_parts`] takes hand-assembled pieces. Both check the shapes and that
+//! every expression depends only on the declared time, states, inputs and parameters (the same
+//! checks the SymPy importer makes).
 
-use sinew_sym::{Arena, Expr, FxHashSet, Node};
+use sinew_mech::EquationsOfMotion;
+use sinew_sym::{Arena, Expr, FxHashMap, FxHashSet, Node};
 
 use crate::error::Error;
 use crate::model::{OdeModel, Partition};
@@ -61,6 +64,132 @@ fn atom_name(a: &Arena, e: Expr, what: &str, dynamic: bool) -> Result<String, Er
 }
 
 impl OdeModel {
+    /// The model of a formed [`System`](sinew_mech::System): states `[q; u; actuator states]`
+    /// (`q1`, `u1`, `a_biceps`, …), inputs (`e_biceps`, …), parameters and outputs (`l_MT_biceps`,
+    /// `v_MT_biceps`, `F_T_biceps`, `F_M_biceps`, fibre quantities) named as SymPy names them,
+    /// holonomic and velocity constraints with the independent/dependent partitions.
+    ///
+    /// `values` gives default values by name, SymPy's `p_vals` and `x0` in one list: every constant
+    /// symbol of the equations needs one (the parameters are ordered as listed here), a state's
+    /// value is its initial value (0 when not listed). A name that is neither is an error, as is a
+    /// constant without a value. `arena` is the world's (`World::into_arena`).
+    ///
+    /// ```
+    /// use sinew::OdeModel;
+    /// use sinew_mech::{Particle, RigidBody, System, World};
+    /// let w = World::new();
+    /// let [m, l, g] = w.symbols_ex("m, l, g");
+    /// let [q, u] = w.dynamicsymbols("q, u");
+    /// let [n, b] = w.frames("N, B");
+    /// let [o, p] = w.points("O, P");
+    /// let mut sys = System::from_newtonian(&RigidBody::ground("ground", o, n));
+    /// b.orient_axis(n, q, n.z())?;
+    /// b.set_ang_vel(n, u * n.z());
+    /// p.set_pos(o, -(l * b.y()));
+    /// p.v2pt_theory(o, n, b)?;
+    /// sys.add_coordinates([q])?.add_speeds([u])?.add_kdes([w.ex(u) - w.ex(q).dt()])?;
+    /// sys.add_bodies([Particle::new("bob", p, m)])?;
+    /// sys.apply_uniform_gravity(-(g * n.y()))?;
+    /// let eoms = sys.form_eoms()?;
+    /// drop(sys);
+    /// let arena = w.into_arena();
+    /// let model = OdeModel::from_system(
+    ///     "pendulum", arena, &eoms,
+    ///     &[("m", 1.0), ("l", 0.5), ("g", 9.81), ("q", 0.1)],
+    /// )?;
+    /// assert_eq!(model.state_names, ["q", "u"]);
+    /// assert_eq!(model.parameter_names, ["m", "l", "g"]);
+    /// assert_eq!(model.initial_state, [0.1, 0.0]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_system(
+        name: &str,
+        arena: Arena,
+        eoms: &EquationsOfMotion,
+        values: &[(&str, f64)],
+    ) -> Result<OdeModel, Error> {
+        let a = &arena;
+        let atom = |e: Expr| -> String {
+            match a.node(e) {
+                Node::Dynamic(n, 0) | Node::Symbol(n) => a.name_str(n),
+                _ => a.display(e).to_string(),
+            }
+        };
+        let state_index: FxHashMap<String, usize> = eoms
+            .states
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| (atom(x), i))
+            .collect();
+        let constant_index: FxHashMap<String, Expr> =
+            eoms.constants.iter().map(|&c| (atom(c), c)).collect();
+        let mut initial_state = vec![0.0; eoms.states.len()];
+        let mut parameters = Vec::new();
+        let mut parameter_values = Vec::new();
+        let mut seen = FxHashSet::default();
+        for &(key, v) in values {
+            if !seen.insert(key) {
+                return Err(bad(format!("`{key}` is given a value twice")));
+            }
+            if let Some(&i) = state_index.get(key) {
+                initial_state[i] = v;
+            } else if let Some(&c) = constant_index.get(key) {
+                parameters.push(c);
+                parameter_values.push(v);
+            } else {
+                return Err(bad(format!(
+                    "`{key}` is given a value but is neither a state nor a constant of the \
+                     equations (states: {}; constants: {})",
+                    eoms.states
+                        .iter()
+                        .map(|&x| atom(x))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    eoms.constants
+                        .iter()
+                        .map(|&x| atom(x))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            }
+        }
+        let missing: Vec<String> = eoms
+            .constants
+            .iter()
+            .filter(|c| !parameters.contains(c))
+            .map(|&c| atom(c))
+            .collect();
+        if !missing.is_empty() {
+            return Err(bad(format!(
+                "the constants {} appear in the equations but have no value",
+                missing.join(", ")
+            )));
+        }
+        let (nq, nu) = (eoms.q.len(), eoms.u.len());
+        let partition = |offset: usize, n: usize, dep: usize| {
+            (dep > 0).then(|| Partition {
+                independent: (offset..offset + n - dep).collect(),
+                dependent: (offset + n - dep..offset + n).collect(),
+            })
+        };
+        let parts = ModelParts {
+            name: name.to_owned(),
+            states: eoms.states.clone(),
+            inputs: eoms.inputs.clone(),
+            parameters,
+            parameter_values,
+            initial_state,
+            mass_matrix: eoms.mass_matrix.clone(),
+            forcing: eoms.forcing.clone(),
+            holonomic: eoms.holonomic.clone(),
+            velocity_constraints: eoms.velocity_constraints.clone(),
+            coordinates: partition(0, nq, eoms.n_q_dependent),
+            speeds: partition(nq, nu, eoms.n_u_dependent),
+            outputs: eoms.outputs.clone(),
+        };
+        OdeModel::from_parts(arena, parts)
+    }
+
     /// Assembles and checks a model from its parts.
     pub fn from_parts(arena: Arena, parts: ModelParts) -> Result<OdeModel, Error> {
         let a = &arena;

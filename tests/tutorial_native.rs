@@ -113,12 +113,16 @@ fn mass_forcing_and_outputs_match_reference_points() {
             );
         }
         close(mf.output(1), &p.reference.forcing, &format!("point {k} F"));
-        for (j, name) in compiled.output_names.iter().enumerate() {
-            let want = *p
-                .reference
-                .outputs
-                .get(name)
-                .unwrap_or_else(|| panic!("output {name}"));
+        // Every output of the reference (l_MT, v_MT, F_T, F_M of both muscles) is among the
+        // model's, which also has the fibre quantities the reference does not record.
+        assert_eq!(p.reference.outputs.entries.len(), 8);
+        for (name, want) in &p.reference.outputs.entries {
+            let want = *want;
+            let j = compiled
+                .output_names
+                .iter()
+                .position(|n| n == name)
+                .unwrap_or_else(|| panic!("output {name} missing"));
             close(&[ys.output(0)[j]], &[want], &format!("point {k} {name}"));
         }
     }

@@ -232,6 +232,48 @@ impl MusculotendonDeGroote2016 {
         self
     }
 
+    /// SymPy's keyword `musculotendon_dynamics=`: the formulation.
+    pub fn musculotendon_dynamics(self, formulation: Formulation) -> Self {
+        self.with_formulation(formulation)
+    }
+
+    /// SymPy's keyword `tendon_slack_length=`: `l_T_slack` (a number bakes in, a symbol becomes a
+    /// parameter).
+    pub fn tendon_slack_length(mut self, value: impl Into<Expr>) -> Self {
+        self.constants.tendon_slack_length = value.into();
+        self
+    }
+
+    /// SymPy's keyword `peak_isometric_force=`: `F_M_max`.
+    pub fn peak_isometric_force(mut self, value: impl Into<Expr>) -> Self {
+        self.constants.peak_isometric_force = value.into();
+        self
+    }
+
+    /// SymPy's keyword `optimal_fiber_length=`: `l_M_opt`.
+    pub fn optimal_fiber_length(mut self, value: impl Into<Expr>) -> Self {
+        self.constants.optimal_fiber_length = value.into();
+        self
+    }
+
+    /// SymPy's keyword `maximal_fiber_velocity=`: `v_M_max`, an absolute velocity.
+    pub fn maximal_fiber_velocity(mut self, value: impl Into<Expr>) -> Self {
+        self.constants.maximal_fiber_velocity = value.into();
+        self
+    }
+
+    /// SymPy's keyword `optimal_pennation_angle=`: `α_opt`.
+    pub fn optimal_pennation_angle(mut self, value: impl Into<Expr>) -> Self {
+        self.constants.optimal_pennation_angle = value.into();
+        self
+    }
+
+    /// SymPy's keyword `fiber_damping_coefficient=`: `β`.
+    pub fn fiber_damping_coefficient(mut self, value: impl Into<Expr>) -> Self {
+        self.constants.fiber_damping_coefficient = value.into();
+        self
+    }
+
     /// Checks the constants that are numbers (symbolic ones are checked by
     /// [`MusculotendonEquations::validate`] once they have values).
     fn check_numeric_constants(&self, a: &Arena) -> Result<()> {

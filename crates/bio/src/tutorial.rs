@@ -11,7 +11,7 @@ use crate::{
     Actuator, FirstOrderActivationDeGroote2016, LinearPathway, MusculotendonActuator,
     MusculotendonDeGroote2016, Pathway,
 };
-use sinew_mech::{ConstraintSolver, KanesMethod, Load, Matrix, Point, Vector, World};
+use sinew_mech::{ConstraintSolver, KanesMethod, Load, Matrix, Point, System, Vector, World};
 use sinew_sym::Expr;
 
 /// A pathway wrapping a circular arc of radius `r` around a pin joint (the tutorial's
@@ -156,30 +156,64 @@ pub struct ArmModel<'w> {
     pub holonomic: Matrix<'w>,
 }
 
-/// Builds the tutorial's arm and lever, line for line.
-pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
+/// The tutorial's two musculotendons on the arm's points: the biceps on a straight line from
+/// `Cm` to `Dm`, the triceps wrapped around the elbow by [`ExtensorPathway`].
+#[allow(clippy::type_complexity)]
+fn muscles<'w>(
+    w: &'w World,
+    arm: &sinew_mech::models::ArmLever<'w>,
+) -> crate::Result<(
+    MusculotendonActuator<LinearPathway<'w>>,
+    MusculotendonActuator<ExtensorPathway<'w>>,
+)> {
     let a = w.arena();
-    let arm = sinew_mech::models::arm_lever(w)?;
-    let [q1, q2, q3, q4] = arm.q;
-    let [u1, u2, u3, u4] = arm.u;
-    let [n, _, fb, fc, fd] = arm.frames;
+    let [_, _, fb, fc, fd] = arm.frames;
     let p3 = arm.points[3];
     let [_, _, cm, dm, _] = arm.centres;
+    let [q4] = [arm.q[3]];
     let r = arm.parameters[12];
-    let holonomic = arm.holonomic;
-    let [lever, u_arm, l_arm] = arm.bodies;
-    let [lever_resistance, grav_c, grav_d] = arm.loads;
-
-    // The biceps: a straight line from Cm to Dm.
     let biceps_activation = FirstOrderActivationDeGroote2016::with_defaults(a, "biceps")?;
     let biceps = MusculotendonDeGroote2016::with_defaults(a, "biceps", biceps_activation)?
         .on_pathway(LinearPathway::new(cm, dm))?;
-
-    // The triceps: wrapped around the elbow by the custom pathway.
     let triceps_pathway = ExtensorPathway::new(cm, dm, p3, fb.y(), -fc.z(), fd.z(), r, q4)?;
     let triceps_activation = FirstOrderActivationDeGroote2016::with_defaults(a, "triceps")?;
     let triceps = MusculotendonDeGroote2016::with_defaults(a, "triceps", triceps_activation)?
         .on_pathway(triceps_pathway)?;
+    Ok((biceps, triceps))
+}
+
+/// The tutorial's parameters in its order: the 13 of the mechanics, then `F_M_max`, `l_M_opt`,
+/// `l_T_slack` of the biceps and of the triceps.
+fn tutorial_parameters(
+    arm: &sinew_mech::models::ArmLever<'_>,
+    b: &MusculotendonActuator<LinearPathway<'_>>,
+    t: &MusculotendonActuator<ExtensorPathway<'_>>,
+) -> Vec<Expr> {
+    let k_b = *b.equations().constants();
+    let k_t = *t.equations().constants();
+    let mut parameters = arm.parameters.to_vec();
+    parameters.extend([
+        k_b.peak_isometric_force,
+        k_b.optimal_fiber_length,
+        k_b.tendon_slack_length,
+        k_t.peak_isometric_force,
+        k_t.optimal_fiber_length,
+        k_t.tendon_slack_length,
+    ]);
+    parameters
+}
+
+/// Builds the tutorial's arm and lever, line for line, with Kane's method called directly.
+pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
+    let arm = sinew_mech::models::arm_lever(w)?;
+    let [q1, q2, q3, q4] = arm.q;
+    let [u1, u2, u3, u4] = arm.u;
+    let n = arm.frames[0];
+    let (biceps, triceps) = muscles(w, &arm)?;
+    let parameters = tutorial_parameters(&arm, &biceps, &triceps);
+    let holonomic = arm.holonomic;
+    let [lever, u_arm, l_arm] = arm.bodies;
+    let [lever_resistance, grav_c, grav_d] = arm.loads;
 
     let mut loads = biceps.to_loads()?;
     loads.extend(triceps.to_loads()?);
@@ -194,18 +228,6 @@ pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
         .constraint_solver(ConstraintSolver::Symbolic)
         .build()?;
     kane.kanes_equations(&[lever.into(), u_arm.into(), l_arm.into()], &loads)?;
-
-    let k_b = *biceps.equations.constants();
-    let k_t = *triceps.equations.constants();
-    let mut parameters = arm.parameters.to_vec();
-    parameters.extend([
-        k_b.peak_isometric_force,
-        k_b.optimal_fiber_length,
-        k_b.tendon_slack_length,
-        k_t.peak_isometric_force,
-        k_t.optimal_fiber_length,
-        k_t.tendon_slack_length,
-    ]);
     Ok(ArmModel {
         kane,
         biceps,
@@ -215,6 +237,40 @@ pub fn arm_model(w: &World) -> crate::Result<ArmModel<'_>> {
         parameters,
         holonomic,
     })
+}
+
+/// The tutorial's model as a [`System`]: the kinematics of [`sinew_mech::models::arm_lever`], the
+/// two musculotendons as actuators (bringing `a_biceps`, `a_triceps`, `e_biceps`, `e_triceps` and
+/// their outputs), the lever's spring-damper and gravity as loads, `q1`/`u1` independent.
+pub struct ArmSystem<'w> {
+    /// The system, ready for `form_eoms`.
+    pub system: System<'w>,
+    /// The parameters, in the tutorial's order (as [`PARAMETER_VALUES`]).
+    pub parameters: Vec<Expr>,
+}
+
+/// Builds [`ArmSystem`] in `w`.
+pub fn arm_system(w: &World) -> crate::Result<ArmSystem<'_>> {
+    let arm = sinew_mech::models::arm_lever(w)?;
+    let [q1, q2, q3, q4] = arm.q;
+    let [u1, u2, u3, u4] = arm.u;
+    let (biceps, triceps) = muscles(w, &arm)?;
+    let parameters = tutorial_parameters(&arm, &biceps, &triceps);
+    let [n, ..] = arm.frames;
+    let [o, ..] = arm.points;
+    let mut system = System::new(n, o);
+    system
+        .add_coordinates([q1])?
+        .add_dependent_coordinates([q2, q3, q4])?
+        .add_speeds([u1])?
+        .add_dependent_speeds([u2, u3, u4])?
+        .add_kdes(arm.kd_eqs)?
+        .add_holonomic_constraints(arm.holonomic.into_vec())?
+        .add_bodies(arm.bodies)?
+        .add_loads(arm.loads)?
+        .add_actuator(biceps)?
+        .add_actuator(triceps)?;
+    Ok(ArmSystem { system, parameters })
 }
 
 /// The tutorial's parameter values, in [`ArmModel::parameters`] order.

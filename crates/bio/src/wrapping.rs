@@ -183,9 +183,9 @@ pub struct WrappingCylinder<'w> {
 
 impl<'w> WrappingCylinder<'w> {
     /// A cylinder of `radius` about the axis through `point` along `axis` (normalised here).
-    pub fn new(radius: Expr, point: Point<'w>, axis: Vector<'w>) -> Result<Self> {
+    pub fn new(radius: impl Into<Expr>, point: Point<'w>, axis: Vector<'w>) -> Result<Self> {
         Ok(Self {
-            radius,
+            radius: radius.into(),
             point,
             axis: axis.normalize()?,
             frame: None,

@@ -47,16 +47,33 @@ impl<'w> RigidBody<'w> {
         name: &str,
         masscenter: Point<'w>,
         frame: Frame<'w>,
-        mass: Expr,
+        mass: impl Into<Expr>,
         inertia: Inertia<'w>,
     ) -> RigidBody<'w> {
         RigidBody {
             name: name.to_owned(),
             masscenter,
             frame,
-            mass,
+            mass: mass.into(),
             inertia,
         }
+    }
+
+    /// A fixed ground body: `frame` and `masscenter` are the inertial frame and a point fixed in it
+    /// (its velocity in `frame` is set to zero), with zero mass and inertia, so it brings no symbol
+    /// into the equations. SymPy's idiom is `ground = RigidBody('ground')` followed by
+    /// `System.from_newtonian(ground)`; pass it to [`System::from_newtonian`](crate::System::from_newtonian).
+    pub fn ground(name: &str, masscenter: Point<'w>, frame: Frame<'w>) -> RigidBody<'w> {
+        let a = frame.w.arena();
+        let z = a.int(0);
+        masscenter.set_vel(frame, frame.w.zero());
+        RigidBody::new(
+            name,
+            masscenter,
+            frame,
+            z,
+            Inertia::new(inertia(frame, z, z, z, z, z, z), masscenter),
+        )
     }
 
     /// A rigid body with SymPy's defaults for everything: point `{name}_masscenter`, frame
@@ -150,11 +167,11 @@ pub struct Particle<'w> {
 
 impl<'w> Particle<'w> {
     /// A particle of `mass` at `point`.
-    pub fn new(name: &str, point: Point<'w>, mass: Expr) -> Particle<'w> {
+    pub fn new(name: &str, point: Point<'w>, mass: impl Into<Expr>) -> Particle<'w> {
         Particle {
             name: name.to_owned(),
             point,
-            mass,
+            mass: mass.into(),
         }
     }
 

@@ -224,9 +224,23 @@ pub fn inertia<'w>(
 }
 
 /// [`inertia`] with the products of inertia zero.
-pub fn inertia_principal<'w>(frame: Frame<'w>, ixx: Expr, iyy: Expr, izz: Expr) -> Dyadic<'w> {
-    let z = frame.w.arena().int(0);
-    inertia(frame, ixx, iyy, izz, z, z, z)
+pub fn inertia_principal<'w>(
+    frame: Frame<'w>,
+    ixx: impl Scalar,
+    iyy: impl Scalar,
+    izz: impl Scalar,
+) -> Dyadic<'w> {
+    let w = frame.w;
+    let z = w.arena().int(0);
+    inertia(
+        frame,
+        ixx.to_expr(w),
+        iyy.to_expr(w),
+        izz.to_expr(w),
+        z,
+        z,
+        z,
+    )
 }
 
 /// The inertia of a point mass `m` at `r` from the reference point, `m[(r·r)U − r⊗r]`, expressed in

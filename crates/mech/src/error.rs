@@ -188,9 +188,97 @@ pub enum MechError {
         /// What was asked.
         what: String,
     },
+    /// Something added to a [`System`](crate::System) is already in it (for equations and
+    /// constraints: it, or its negative).
+    #[error("{what} `{name}` is already in the system")]
+    AlreadyInSystem {
+        /// What was added, e.g. `coordinate`, `body`, `kinematic differential equation`.
+        what: String,
+        /// Its name or display form.
+        name: String,
+    },
+    /// An expression added to a [`System`](crate::System) is zero.
+    #[error("{what} number {index} of those added is zero")]
+    ZeroExpression {
+        /// What was added, e.g. `holonomic constraint`.
+        what: String,
+        /// Its position among those added in the call (0-based).
+        index: usize,
+    },
+    /// A [`System`](crate::System) has no coordinates.
+    #[error("the system has no coordinates: add joints or call add_coordinates")]
+    NoCoordinates,
+    /// An actuator's own dynamics do not have one row per state variable.
+    #[error("actuator `{actuator}`: its {what} has {got} entries for {expected} state variables")]
+    ActuatorShape {
+        /// The actuator's name.
+        actuator: String,
+        /// `forcing` or `mass_matrix rows`.
+        what: String,
+        /// Entries given.
+        got: usize,
+        /// Its number of state variables.
+        expected: usize,
+    },
+    /// An actuator defined in another crate failed.
+    #[error("actuator `{actuator}`: {message}")]
+    Actuator {
+        /// The actuator's name.
+        actuator: String,
+        /// Its error, as printed.
+        message: String,
+    },
+    /// Lagrange's method was asked for a system with constraints (they would add multipliers
+    /// that the first-order model has no state for).
+    #[error(
+        "Lagrange's method cannot form this system's equations: it has {holonomic} holonomic and \
+         {velocity} velocity constraints (use Kane's method)"
+    )]
+    LagrangeWithConstraints {
+        /// Number of holonomic constraints.
+        holonomic: usize,
+        /// Number of velocity constraints.
+        velocity: usize,
+    },
+    /// Lagrange's method needs every speed to be its coordinate's derivative.
+    #[error(
+        "Lagrange's method needs u = q': speed `{speed}` is not the derivative of coordinate `{coordinate}` by the kinematic differential equations"
+    )]
+    SpeedNotCoordinateRate {
+        /// The speed.
+        speed: String,
+        /// The coordinate at the same position.
+        coordinate: String,
+    },
+    /// [`System::validate`](crate::System::validate) found problems; all of them are listed.
+    #[error("the system is not valid ({} problem(s)): {}", .problems.len(), join(.problems))]
+    InvalidSystem {
+        /// Every problem found.
+        problems: Vec<MechError>,
+    },
+    /// A derivative of a coordinate (or another time derivative) is left in a formed equation
+    /// after the kinematic differential equations were substituted.
+    #[error(
+        "`{derivative}` remains in {field} after substituting the kinematic differential \
+         equations: write it in the coordinates and speeds"
+    )]
+    UnsubstitutedDerivative {
+        /// Where, e.g. `forcing[9]` or `outputs[F_T_biceps]`.
+        field: String,
+        /// The derivative, e.g. `Derivative(q4(t), (t, 2))`.
+        derivative: String,
+    },
     /// An error from the symbolic core.
     #[error(transparent)]
     Sym(#[from] SymError),
+}
+
+fn join(problems: &[MechError]) -> String {
+    problems
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Result alias for the crate.

@@ -79,6 +79,10 @@ pub struct Joint<'w> {
     pub child_interframe: Frame<'w>,
     /// The joint axis (default `parent_interframe.x`).
     pub joint_axis: Vector<'w>,
+    /// The parent body.
+    pub parent: RigidBody<'w>,
+    /// The child body.
+    pub child: RigidBody<'w>,
     kde: Expr,
 }
 
@@ -128,14 +132,14 @@ impl<'w> JointBuilder<'w> {
     }
 
     /// The generalized coordinate (a dynamic symbol).
-    pub fn coordinates(mut self, q: Expr) -> Self {
-        self.coordinate = Some(q);
+    pub fn coordinates(mut self, q: impl Into<Expr>) -> Self {
+        self.coordinate = Some(q.into());
         self
     }
 
     /// The generalized speed (a dynamic symbol).
-    pub fn speeds(mut self, u: Expr) -> Self {
-        self.speed = Some(u);
+    pub fn speeds(mut self, u: impl Into<Expr>) -> Self {
+        self.speed = Some(u.into());
         self
     }
 
@@ -228,6 +232,8 @@ impl<'w> JointBuilder<'w> {
             parent_interframe,
             child_interframe,
             joint_axis,
+            parent: self.parent.clone(),
+            child: self.child.clone(),
             kde: a.sub(u, a.dt(q)),
         })
     }

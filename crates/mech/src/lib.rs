@@ -22,6 +22,15 @@
 //! | `KanesMethod(N, q_ind, u_ind, kd_eqs=..., q_dependent=..., ...)` | [`KanesMethod::builder`]`(n, q_ind, u_ind).kd_eqs(..).q_dependent(..)…build()?` |
 //! | `kane.kanes_equations(bodies, loads)`, `kane.mass_matrix_full`, `kane.forcing_full` | `kane.kanes_equations(&bodies, &loads)?`, `kane.mass_matrix_full()?`, `kane.forcing_full()?` |
 //! | `PinJoint('p', parent, child, ...)`, `LagrangesMethod(L, q, ...)` | [`PinJoint::builder`], [`LagrangesMethod::builder`] |
+//! | `k, c = symbols('k c')` for arithmetic: `-k*q1 - c*u1` | `let [k, c] = w.symbols_ex("k c")` (operator handles, [`sinew_sym::Ex`]); `w.dynamicsymbols_ex(..)`; `-k * q1 - c * u1` |
+//! | `ground = RigidBody('ground')`, `System.from_newtonian(ground)`, `System(N, O)` | [`RigidBody::ground`]`("ground", o, n)`, [`System::from_newtonian`]`(&ground)`, [`System::new`]`(n, o)` |
+//! | `system.add_coordinates(q1)`, `add_coordinates(q2, independent=False)` | `sys.add_coordinates([q1])?`, `sys.add_dependent_coordinates([q2])?` |
+//! | `system.add_speeds(u1)`, `add_speeds(u2, independent=False)`, `add_kdes(...)` | `sys.add_speeds([u1])?`, `sys.add_dependent_speeds([u2])?`, `sys.add_kdes([..])?` |
+//! | `add_holonomic_constraints(...)`, `add_nonholonomic_constraints(...)`, `velocity_constraints = ...` | same names, and [`System::set_velocity_constraints`] |
+//! | `add_bodies`, `add_joints`, `add_loads`, `add_actuators(a, b)`, `apply_uniform_gravity(-g*N.y)` | same names (`add_actuator(a)?.add_actuator(b)?` for actuators of different types) |
+//! | `system.validate_system()`, `system.form_eoms()`, `form_eoms(eom_method=LagrangesMethod)` | [`System::validate`] (every problem, a `Vec`), [`System::form_eoms`], [`System::form_eoms_with`]`(`[`EomMethod::Lagrange`]`)` |
+//! | `system.mass_matrix_full`, `forcing_full`, muscles' `rhs()` | [`EquationsOfMotion`]: `mass_matrix`, `forcing` over `[q; u; actuator states]`, `q̇` substituted |
+//! | `ActuatorBase` (`to_loads`), a musculotendon's `x`, `r`, `p`, `M`, `F` | [`Actuator`] (`to_loads`, `state_vars`, `input_vars`, `constants`, `mass_matrix`, `forcing`, `outputs`) |
 //!
 //! Outputs are [`Matrix`] values of [`sinew_sym::Expr`] ids in `w.arena()`, ready for the JIT.
 //!
@@ -52,6 +61,7 @@
 //! ```
 #![forbid(unsafe_code)]
 
+mod actuator;
 mod body;
 mod dyadic;
 mod error;
@@ -67,9 +77,11 @@ mod names;
 mod point;
 mod rotation;
 mod solve;
+mod system;
 mod vector;
 mod world;
 
+pub use actuator::Actuator;
 pub use body::{Body, Inertia, Particle, RigidBody, kinetic_energy};
 pub use dyadic::{Dyadic, inertia, inertia_of_point_mass, inertia_principal};
 pub use error::{MechError, Result};
@@ -81,5 +93,6 @@ pub use loads::{ForceTarget, Load, TorqueTarget, gravity};
 pub use matrix::Matrix;
 pub use names::parse_names;
 pub use point::Point;
+pub use system::{EomMethod, EquationsOfMotion, System};
 pub use vector::{Scalar, Vector};
 pub use world::World;

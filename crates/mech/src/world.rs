@@ -182,6 +182,23 @@ impl World {
             .collect()
     }
 
+    /// Constant symbols as operator handles (`-k * q1 - c * u1` needs no arena argument), as
+    /// `sympy.symbols('k, c')`. An [`Ex`] goes wherever an API takes `impl Into<Expr>`.
+    ///
+    /// # Panics
+    /// If `names` does not hold exactly `K` names.
+    pub fn symbols_ex<const K: usize>(&self, names: &str) -> [Ex<'_>; K] {
+        self.symbols::<K>(names).map(|e| self.arena.ex(e))
+    }
+
+    /// Functions of time as operator handles, as `dynamicsymbols('q1, u1')`.
+    ///
+    /// # Panics
+    /// If `names` does not hold exactly `K` names.
+    pub fn dynamicsymbols_ex<const K: usize>(&self, names: &str) -> [Ex<'_>; K] {
+        self.dynamicsymbols::<K>(names).map(|e| self.arena.ex(e))
+    }
+
     /// The time symbol `t` (SymPy's `dynamicsymbols._t`).
     pub fn t(&self) -> Expr {
         self.arena.time()

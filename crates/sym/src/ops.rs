@@ -7,12 +7,21 @@ use crate::node::{Expr, Func};
 
 /// An expression id together with its arena, for building with `+ - * /` and method calls.
 ///
+/// `f64`, `i64` and plain [`Expr`] ids stand on either side of an operator, and an `Ex` converts
+/// into an [`Expr`] wherever an API takes `impl Into<Expr>`.
+///
 /// ```
-/// use sinew_sym::Arena;
+/// use sinew_sym::{Arena, Expr};
 /// let a = Arena::new();
-/// let (x, y) = (a.ex(a.symbol("x")), a.ex(a.symbol("y")));
+/// let [x, y] = a.symbols_ex(["x", "y"]);
 /// let e = (x * 2.0 + y.sin()) / x;
-/// assert_eq!(a.display(e.id()).to_string(), "(2.0*x + sin(y))/x");
+/// assert_eq!(e.to_string(), "(2.0*x + sin(y))/x");
+/// let [k, q0] = a.symbols_ex(["k", "q0"]);
+/// let q = a.dynamic_ex("q");
+/// let torque = -k * (q - q0) - 0.5 * q.dt();
+/// assert_eq!(torque.to_string(), "-k*(q(t) - q0) - 0.5*Derivative(q(t), t)");
+/// let id: Expr = torque.into(); // an id for the APIs that store plain ids
+/// assert_eq!(id, torque.id());
 /// ```
 #[derive(Clone, Copy)]
 pub struct Ex<'a> {
@@ -24,6 +33,23 @@ impl Arena {
     /// Binds `e` to this arena for operator syntax.
     pub fn ex(&self, e: Expr) -> Ex<'_> {
         Ex { arena: self, id: e }
+    }
+}
+
+impl Arena {
+    /// Constant symbols bound to this arena, for operator syntax: `let [k, c] = a.symbols_ex(["k", "c"])`.
+    pub fn symbols_ex<const K: usize>(&self, names: [&str; K]) -> [Ex<'_>; K] {
+        names.map(|n| self.ex(self.symbol(n)))
+    }
+
+    /// The dynamic symbol `name(t)` bound to this arena.
+    pub fn dynamic_ex(&self, name: &str) -> Ex<'_> {
+        self.ex(self.dynamic(name))
+    }
+
+    /// A float constant bound to this arena.
+    pub fn float_ex(&self, x: f64) -> Ex<'_> {
+        self.ex(self.float(x))
     }
 }
 
@@ -129,6 +155,11 @@ impl From<i64> for Operand<'_> {
         Operand::Int(n)
     }
 }
+impl From<i32> for Operand<'_> {
+    fn from(n: i32) -> Self {
+        Operand::Int(i64::from(n))
+    }
+}
 
 macro_rules! binop {
     ($tr:ident, $m:ident, $arena_fn:ident) => {
@@ -143,6 +174,19 @@ macro_rules! binop {
             type Output = Ex<'a>;
             fn $m(self, rhs: Ex<'a>) -> Ex<'a> {
                 let l = rhs.arena.float(self);
+                rhs.wrap(rhs.arena.$arena_fn(l, rhs.id))
+            }
+        }
+        impl<'a> ops::$tr<Ex<'a>> for Expr {
+            type Output = Ex<'a>;
+            fn $m(self, rhs: Ex<'a>) -> Ex<'a> {
+                rhs.wrap(rhs.arena.$arena_fn(self, rhs.id))
+            }
+        }
+        impl<'a> ops::$tr<Ex<'a>> for i32 {
+            type Output = Ex<'a>;
+            fn $m(self, rhs: Ex<'a>) -> Ex<'a> {
+                let l = rhs.arena.int(i64::from(self));
                 rhs.wrap(rhs.arena.$arena_fn(l, rhs.id))
             }
         }
@@ -164,6 +208,36 @@ impl<'a> ops::Neg for Ex<'a> {
     type Output = Ex<'a>;
     fn neg(self) -> Ex<'a> {
         self.wrap(self.arena.neg(self.id))
+    }
+}
+
+impl From<Ex<'_>> for Expr {
+    fn from(e: Ex<'_>) -> Expr {
+        e.id
+    }
+}
+
+impl From<&Expr> for Expr {
+    fn from(e: &Expr) -> Expr {
+        *e
+    }
+}
+
+impl From<&Ex<'_>> for Expr {
+    fn from(e: &Ex<'_>) -> Expr {
+        e.id
+    }
+}
+
+impl PartialEq<Expr> for Ex<'_> {
+    fn eq(&self, other: &Expr) -> bool {
+        self.id == *other
+    }
+}
+
+impl PartialEq<Ex<'_>> for Expr {
+    fn eq(&self, other: &Ex<'_>) -> bool {
+        *self == other.id
     }
 }
 
