@@ -93,6 +93,20 @@ pub struct PinJoint;
 pub struct PrismaticJoint;
 
 impl PinJoint {
+    /// Starts a pin joint between two rigid bodies with its coordinate and speed, as SymPy's
+    /// positional `PinJoint(name, parent, child, coordinates, speeds)`.
+    pub fn new<'w>(
+        name: &str,
+        parent: &RigidBody<'w>,
+        child: &RigidBody<'w>,
+        coordinate: impl Into<Expr>,
+        speed: impl Into<Expr>,
+    ) -> JointBuilder<'w> {
+        Self::builder(name, parent, child)
+            .coordinates(coordinate)
+            .speeds(speed)
+    }
+
     /// Starts a pin joint between two rigid bodies.
     pub fn builder<'w>(
         name: &str,

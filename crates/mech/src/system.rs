@@ -518,6 +518,14 @@ impl<'w> System<'w> {
         Ok(self)
     }
 
+    /// Builds `joint` and adds it as [`System::add_joints`] does; returns the built joint (for
+    /// its points and frames, or `TorqueActuator::at_pin_joint`).
+    pub fn add_joint(&mut self, joint: crate::joint::JointBuilder<'w>) -> Result<Joint<'w>> {
+        let j = joint.build()?;
+        self.add_joints([j.clone()])?;
+        Ok(j)
+    }
+
     /// Adds loads (`add_loads`).
     pub fn add_loads(&mut self, loads: impl IntoIterator<Item = Load<'w>>) -> Result<&mut Self> {
         self.loads.extend(loads);
