@@ -23,12 +23,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         1.5478998484180497,
     ];
     let acts = [
-        m.biceps.equations.activation(),
-        m.triceps.equations.activation(),
+        m.biceps.equations().activation(),
+        m.triceps.equations().activation(),
     ];
     let excs = [
-        m.biceps.equations.excitation(),
-        m.triceps.equations.excitation(),
+        m.biceps.equations().excitation(),
+        m.triceps.equations().excitation(),
     ];
     let value = |e: Expr| -> Option<f64> {
         if let Some(i) = m.q.iter().position(|&q| q == e) {
@@ -52,15 +52,15 @@ fn main() -> Result<(), Box<dyn Error>> {
         .find(|(s, _)| *s == e)
         .map(|&(_, v)| v)
     };
-    m.biceps.equations.validate(a, value)?;
-    m.triceps.equations.validate(a, value)?;
+    m.biceps.equations().validate(a, value)?;
+    m.triceps.equations().validate(a, value)?;
     let forcing = m.kane.forcing()?.eval(value)?;
-    let mut dadt = m.biceps.equations.rhs()?;
-    dadt.extend(m.triceps.equations.rhs()?);
+    let mut dadt = m.biceps.equations().rhs()?;
+    dadt.extend(m.triceps.equations().rhs()?);
     let dadt = a.eval_many(&dadt, value)?;
     let tendon = [
-        m.biceps.equations.outputs().tendon_force,
-        m.triceps.equations.outputs().tendon_force,
+        m.biceps.equations().outputs().tendon_force,
+        m.triceps.equations().outputs().tendon_force,
     ];
     let tendon = a.eval_many(&tendon, value)?;
     let sizes = a.metrics(m.kane.forcing()?.as_slice());

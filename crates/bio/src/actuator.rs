@@ -344,33 +344,33 @@ impl MusculotendonDeGroote2016 {
 
 impl<'w, P: Pathway<'w>> Actuator<'w> for MusculotendonActuator<P> {
     fn name(&self) -> String {
-        self.equations.name().to_owned()
+        self.equations().name().to_owned()
     }
 
     /// The pathway's loads for the musculotendon's force `−F_T`: a tendon in tension pulls its
     /// attachments together.
     fn to_loads(&self) -> sinew_mech::Result<Vec<Load<'w>>> {
-        path_loads(&self.name(), &self.pathway, Ok(self.equations.force()))
+        path_loads(&self.name(), &self.pathway, Ok(self.equations().force()))
     }
 
     fn state_vars(&self) -> Vec<Expr> {
-        self.equations.x().to_vec()
+        self.equations().x().to_vec()
     }
 
     fn input_vars(&self) -> Vec<Expr> {
-        self.equations.r().to_vec()
+        self.equations().r().to_vec()
     }
 
     fn constants(&self) -> Vec<Expr> {
-        self.equations.p().to_vec()
+        self.equations().p().to_vec()
     }
 
     fn mass_matrix(&self) -> Vec<Vec<Expr>> {
-        self.equations.mass_matrix().to_vec()
+        self.equations().mass_matrix().to_vec()
     }
 
     fn forcing(&self) -> Vec<Expr> {
-        self.equations.forcing().to_vec()
+        self.equations().forcing().to_vec()
     }
 
     fn outputs(&self) -> Vec<(String, Expr)> {

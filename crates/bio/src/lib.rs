@@ -45,7 +45,7 @@
 //! let activation = FirstOrderActivationDeGroote2016::with_defaults(a, "biceps")?;
 //! let biceps = MusculotendonDeGroote2016::with_defaults(a, "biceps", activation)?
 //!     .on_pathway(LinearPathway::new(cm, dm))?;
-//! let eqs = &biceps.equations;
+//! let eqs = biceps.equations();
 //! let show = |v: &[sinew_sym::Expr]| -> Vec<String> {
 //!     v.iter().map(|&e| a.display(e).to_string()).collect()
 //! };

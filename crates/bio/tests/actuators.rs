@@ -171,7 +171,7 @@ fn torque_actuator_acts_and_reacts() {
         .kd_eqs([a.sub(u1, a.dt(q1)), a.sub(u2, a.dt(q2))])
         .build()
         .unwrap();
-    let act = TorqueActuator::new(t, n.z(), b, Some(c));
+    let act = TorqueActuator::new(t, n.z(), b).with_reaction(c);
     let loads = act.to_loads().unwrap();
     assert_eq!(loads.len(), 2);
     let (fr, _) = kane
@@ -180,6 +180,6 @@ fn torque_actuator_acts_and_reacts() {
     let v = fr.eval(|x| (x == t).then_some(2.5).or(Some(0.1))).unwrap();
     assert_rel(v[0], 2.5, 1e-15, "torque on the target");
     assert_rel(v[1], -2.5, 1e-15, "reaction");
-    let ground = TorqueActuator::new(t, n.z(), b, None);
+    let ground = TorqueActuator::new(t, n.z(), b);
     assert_eq!(ground.to_loads().unwrap().len(), 1);
 }

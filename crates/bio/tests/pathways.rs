@@ -346,6 +346,7 @@ fn muscle_on_wrapping_and_linear_paths_pulls_the_same_way() {
     )
     .unwrap();
     let wrap = muscle
+        .clone()
         .on_pathway(
             WrappingPathway::new(
                 g.pa,
@@ -364,13 +365,13 @@ fn muscle_on_wrapping_and_linear_paths_pulls_the_same_way() {
                 "wrapping",
                 &wrap.pathway as &dyn Pathway<'_>,
                 wrap.to_loads().unwrap(),
-                wrap.equations.force(),
+                wrap.equations().force(),
             ),
             (
                 "linear",
                 &line.pathway as &dyn Pathway<'_>,
                 line.to_loads().unwrap(),
-                line.equations.force(),
+                line.equations().force(),
             ),
         ] {
             let (fr, _) = g.fr_and_dldu(path, &loads);

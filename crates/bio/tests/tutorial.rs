@@ -83,8 +83,8 @@ fn forcing_depends_on_what_the_tutorial_lists() {
     // The muscles' x, r as in the tutorial.
     let show =
         |v: &[Expr]| -> Vec<String> { v.iter().map(|&e| a.display(e).to_string()).collect() };
-    assert_eq!(show(m.biceps.equations.state()), ["a_biceps(t)"]);
-    assert_eq!(show(m.triceps.equations.inputs()), ["e_triceps(t)"]);
+    assert_eq!(show(m.biceps.equations().state()), ["a_biceps(t)"]);
+    assert_eq!(show(m.triceps.equations().inputs()), ["e_triceps(t)"]);
 }
 
 #[test]
@@ -98,12 +98,12 @@ fn forcing_mass_matrix_and_activation_match_sympy() {
         let a = w.arena();
         let m = arm_model(&w).unwrap();
         let acts = [
-            m.biceps.equations.activation(),
-            m.triceps.equations.activation(),
+            m.biceps.equations().activation(),
+            m.triceps.equations().activation(),
         ];
         let excs = [
-            m.biceps.equations.excitation(),
-            m.triceps.equations.excitation(),
+            m.biceps.equations().excitation(),
+            m.triceps.equations().excitation(),
         ];
         let value = |e: Expr| -> Option<f64> {
             if let Some(i) = m.q.iter().position(|&q| q == e) {
@@ -120,8 +120,8 @@ fn forcing_mass_matrix_and_activation_match_sympy() {
             }
             excs.iter().position(|&x| x == e).map(|i| exc[i])
         };
-        m.biceps.equations.validate(a, value).unwrap();
-        m.triceps.equations.validate(a, value).unwrap();
+        m.biceps.equations().validate(a, value).unwrap();
+        m.triceps.equations().validate(a, value).unwrap();
         let forcing = m.kane.forcing().unwrap().eval(value).unwrap();
         let want = fs(&s["forcing"]);
         assert_rel(forcing[0], want[0], 1e-12, &format!("{key}: forcing[0]"));
@@ -142,8 +142,8 @@ fn forcing_mass_matrix_and_activation_match_sympy() {
                 assert_rel(g, wv, 1e-12, &format!("{key}: M[{i}]"));
             }
         }
-        let mut rhs = m.biceps.equations.rhs().unwrap();
-        rhs.extend(m.triceps.equations.rhs().unwrap());
+        let mut rhs = m.biceps.equations().rhs().unwrap();
+        rhs.extend(m.triceps.equations().rhs().unwrap());
         let dadt = a.eval_many(&rhs, value).unwrap();
         for (i, (&g, want)) in dadt.iter().zip(s["dadt"].as_array().unwrap()).enumerate() {
             let wv = f(want);
