@@ -363,13 +363,13 @@ fn muscle_on_wrapping_and_linear_paths_pulls_the_same_way() {
         for (name, path, loads, force) in [
             (
                 "wrapping",
-                &wrap.pathway as &dyn Pathway<'_>,
+                wrap.pathway() as &dyn Pathway<'_>,
                 wrap.to_loads().unwrap(),
                 wrap.equations().force(),
             ),
             (
                 "linear",
-                &line.pathway as &dyn Pathway<'_>,
+                line.pathway() as &dyn Pathway<'_>,
                 line.to_loads().unwrap(),
                 line.equations().force(),
             ),
