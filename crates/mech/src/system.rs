@@ -384,7 +384,8 @@ impl<'w> System<'w> {
                     index: i,
                 });
             }
-            if all.contains(&e) || (negatives && all.contains(&a.neg(e))) {
+            let negated = |&x: &Expr| is_zero(a, a.add(x, e));
+            if all.contains(&e) || (negatives && all.iter().any(negated)) {
                 return Err(MechError::AlreadyInSystem {
                     what: what.to_owned(),
                     name: w.show(e),

@@ -143,7 +143,7 @@ fn validate_lists_every_problem_and_adders_check() {
     ));
     let zero = w.arena().int(0);
     assert!(matches!(
-        s.add_holonomic_constraints([q2 - q1, zero.into()]),
+        s.add_holonomic_constraints([(q2 - q1).id(), zero]),
         Err(MechError::ZeroExpression { index: 1, .. })
     ));
     assert!(matches!(
