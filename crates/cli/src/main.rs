@@ -6,6 +6,8 @@
 //! it (`sqrt(-0.3)`, `log(0)`, …), the equation it feeds and the time (see `docs/errors.md`).
 #![forbid(unsafe_code)]
 
+mod sweep;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -108,6 +110,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a parameter sweep (or merge its shards): one CSV row per run.
+    Sweep(sweep::SweepArgs),
     /// Print the model's kernels as a standalone C file.
     EmitC {
         /// The model file, or `@tutorial` for the tutorial model derived natively.
@@ -552,6 +556,7 @@ fn run(cmd: Command) -> Result<(), Fail> {
             };
             cmd_bench(&model, scenario.as_deref(), &opts, json)
         }
+        Command::Sweep(args) => sweep::run(args),
         Command::EmitC { model } => {
             let (model, _) = load(&model)?;
             let compiled = CompiledModel::new(&model)?;

@@ -1,42 +1,20 @@
-//! The sweep engine of `examples/sweep.rs` on a damped oscillator `q' = u, u' = −k q − c u`:
-//! analytic final states and dissipated energy, determinism across thread counts, shard + merge
-//! equal to the unsharded run, a failing run recorded while the others complete, and named errors
-//! for bad specs.
+//! The sweep engine on a damped oscillator `q' = u, u' = −k q − c u`: analytic final states and
+//! dissipated energy, determinism across thread counts, shard + merge equal to the unsharded run,
+//! a failing run recorded while the others complete, and named errors for bad specs.
 
-#[allow(dead_code)]
-#[path = "../examples/sweep/core.rs"]
-mod core;
-
-use core::{Plan, Row, Spec, SweepError};
 use serde_json::{Value, json};
 use sinew::{BuildOptions, CompiledModel, OdeModel};
+use sinew_sweep as core;
+use sinew_sweep::{Plan, Row, Spec, SweepError};
 
-const K: &str = "Symbol('k', positive=True)";
-const C: &str = "Symbol('c', positive=True)";
-const Q: &str = "Function('q')(Symbol('t'))";
-const U: &str = "Function('u')(Symbol('t'))";
-
-/// The oscillator with unit mass, `q(0) = 1`, `u(0) = 0`; outputs `power = c u²` (dissipation)
-/// and `energy = (u² + k q²) / 2`.
+/// The oscillator of `tests/data/damped_oscillator.json`: unit mass, `k = 4`, `c = 0.5`,
+/// `q(0) = 1`, `u(0) = 0`; outputs `energy = (u² + k q²) / 2` and `power = c u²` (dissipation).
 fn oscillator() -> (OdeModel, CompiledModel) {
-    let doc = json!({
-        "format": "sympy-ode/1",
-        "name": "damped_oscillator",
-        "time": "Symbol('t')",
-        "states": [Q, U],
-        "parameters": [K, C],
-        "mass_matrix": [["Integer(1)", "Integer(0)"], ["Integer(0)", "Integer(1)"]],
-        "forcing": [U, format!("Add(Mul(Integer(-1), {K}, {Q}), Mul(Integer(-1), {C}, {U}))")],
-        "parameter_values": [4.0, 0.5],
-        "initial_state": [1.0, 0.0],
-        "outputs": {
-            "power": format!("Mul({C}, Pow({U}, Integer(2)))"),
-            "energy": format!(
-                "Mul(Rational(1, 2), Add(Pow({U}, Integer(2)), Mul({K}, Pow({Q}, Integer(2)))))"
-            )
-        }
-    });
-    let model = sinew::import::parse_model(&doc.to_string()).expect("valid model");
+    let model = sinew::import::load_model(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/damped_oscillator.json"
+    ))
+    .expect("valid model");
     let compiled =
         CompiledModel::build(&model, BuildOptions { jacobian: false }).expect("compiles");
     (model, compiled)
@@ -64,19 +42,13 @@ fn lhs_spec() -> Spec {
     }))
 }
 
-fn sweep(
-    model: &OdeModel,
-    compiled: &CompiledModel,
-    plan: &Plan,
-    runs: &[usize],
-    threads: usize,
-) -> Vec<Row> {
-    core::run_sweep(compiled, Some(model), plan, runs, threads, &|| {}).expect("sweep runs")
+fn sweep(compiled: &CompiledModel, plan: &Plan, runs: &[usize], threads: usize) -> Vec<Row> {
+    core::run(compiled, plan, runs, threads).expect("sweep runs")
 }
 
 #[test]
 fn final_states_and_dissipation_match_the_analytic_solution() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     let s = spec(json!({
         "parameters": [
             {"name": "k", "low": 1, "high": 10, "points": 3},
@@ -89,7 +61,7 @@ fn final_states_and_dissipation_match_the_analytic_solution() {
     }));
     let plan = Plan::new(&s, &compiled).unwrap();
     let all: Vec<usize> = (0..plan.points.len()).collect();
-    let rows = sweep(&model, &compiled, &plan, &all, 2);
+    let rows = sweep(&compiled, &plan, &all, 2);
     assert_eq!(rows.len(), 6);
     // First parameter slowest, ends included.
     assert_eq!(rows[0].params, [1.0, 0.1]);
@@ -126,11 +98,11 @@ fn final_states_and_dissipation_match_the_analytic_solution() {
 
 #[test]
 fn rows_do_not_depend_on_the_thread_count() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     let plan = Plan::new(&lhs_spec(), &compiled).unwrap();
     let all: Vec<usize> = (0..plan.points.len()).collect();
-    let one = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 1));
-    let two = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 2));
+    let one = core::to_csv(&plan, &sweep(&compiled, &plan, &all, 1));
+    let two = core::to_csv(&plan, &sweep(&compiled, &plan, &all, 2));
     assert_eq!(one, two);
     // Same seed, same runs; another seed, other runs.
     assert_eq!(
@@ -154,16 +126,16 @@ fn rows_do_not_depend_on_the_thread_count() {
 
 #[test]
 fn shards_merge_into_the_unsharded_output() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     let plan = Plan::new(&lhs_spec(), &compiled).unwrap();
     let all: Vec<usize> = (0..plan.points.len()).collect();
-    let whole = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 2));
+    let whole = core::to_csv(&plan, &sweep(&compiled, &plan, &all, 2));
     let shards: Vec<(String, String)> = (0..5)
         .rev()
         .map(|k| {
             let runs = plan.shard(k, 5);
             assert!(runs.iter().all(|i| i % 5 == k));
-            let rows = sweep(&model, &compiled, &plan, &runs, 1);
+            let rows = sweep(&compiled, &plan, &runs, 1);
             (format!("shard{k}.csv"), core::to_csv(&plan, &rows))
         })
         .collect();
@@ -175,17 +147,22 @@ fn shards_merge_into_the_unsharded_output() {
     dup.push(("again.csv".into(), shards[0].1.clone()));
     let e = core::merge(&dup, None).unwrap_err().to_string();
     assert!(e.contains("again.csv") && e.contains("duplicated"), "{e}");
-    // A shard left out: the first missing run, named.
+    // A shard left out: every missing run, named (shard 4 of 5: runs 4, 9, 14, 19).
     let e = core::merge(&shards[1..], None).unwrap_err().to_string();
-    assert!(e.contains("run 4 is missing"), "{e}");
+    assert_eq!(e, "merge: 4 of 24 runs missing: 4, 9, 14, 19");
     // The last runs missing are caught only with the expected count.
-    let e = core::merge(&shards, Some(25)).unwrap_err().to_string();
-    assert!(e.contains("run 24 is missing"), "{e}");
+    let e = core::merge(&shards, Some(27)).unwrap_err().to_string();
+    assert_eq!(e, "merge: 3 of 27 runs missing: 24-26");
+    // Shards 4 and 3 left out: the last run, 23, is missing too but seen only with the count.
+    let e = core::merge(&shards[2..], None).unwrap_err().to_string();
+    assert_eq!(e, "merge: 8 of 23 runs missing: 3-4, 8-9, 13-14, 18-19");
+    let e = core::merge(&shards[2..], Some(24)).unwrap_err().to_string();
+    assert_eq!(e, "merge: 9 of 24 runs missing: 3-4, 8-9, 13-14, 18-19, 23");
 }
 
 #[test]
 fn a_failing_run_is_recorded_and_the_others_complete() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     // k = 1e12 is so stiff that DOPRI5 needs ~1e7 steps: it hits the step limit.
     let s = spec(json!({
         "parameters": [{"name": "k", "low": 1, "high": 1e12, "points": 2}, {"name": "c", "low": 0.5, "high": 0.5}],
@@ -194,7 +171,7 @@ fn a_failing_run_is_recorded_and_the_others_complete() {
         "metrics": ["final:q"]
     }));
     let plan = Plan::new(&s, &compiled).unwrap();
-    let rows = sweep(&model, &compiled, &plan, &[0, 1], 2);
+    let rows = sweep(&compiled, &plan, &[0, 1], 2);
     assert!(rows[0].failure.is_none());
     assert!((rows[0].metrics[0] - analytic(1.0, 0.5, 10.0).0).abs() < 1e-5);
     let msg = rows[1].failure.as_deref().expect("the stiff run fails");
@@ -268,12 +245,15 @@ fn bad_names_are_named_before_running() {
     )
     .unwrap_err();
     assert!(
-        matches!(e, SweepError::Parse(_)) && e.to_string().contains("sobol"),
+        matches!(e, SweepError::Parse { .. }) && e.to_string().contains("sobol"),
         "{e}"
     );
     let e = Spec::parse(r#"{"parameters": [], "design": {"kind": "grid"}, "t_span": [0, 1], "metrics": [], "rtoll": 1}"#)
         .unwrap_err();
-    assert!(e.to_string().contains("rtoll"), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "spec: top level: unknown key `rtoll` (did you mean `rtol`?)"
+    );
 }
 
 #[test]
@@ -292,12 +272,13 @@ fn tutorial_geometry_sweeps_solve_the_constraints_per_run() {
         "parameters": [{"name": "k", "low": 1, "high": 10, "points": 3}],
         "design": {"kind": "grid"},
         "t_span": [0, 0.2], "n_samples": 21,
+        "make_consistent": true,
         "metrics": ["final:q1"]
     }));
     let k_plan = Plan::new(&k_sweep, &compiled).unwrap();
-    let one = core::to_csv(&k_plan, &sweep(&model, &compiled, &k_plan, &[0, 1, 2], 1));
+    let one = core::to_csv(&k_plan, &sweep(&compiled, &k_plan, &[0, 1, 2], 1));
     let each: Vec<String> = (0..3)
-        .map(|i| core::to_csv(&k_plan, &sweep(&model, &compiled, &k_plan, &[i], 1)))
+        .map(|i| core::to_csv(&k_plan, &sweep(&compiled, &k_plan, &[i], 1)))
         .collect();
     // run by run (nothing cached) the rows are those of the sweep that reused the solve
     let rows_of = |csv: &str| csv.lines().skip(1).map(str::to_owned).collect::<Vec<_>>();
@@ -308,10 +289,11 @@ fn tutorial_geometry_sweeps_solve_the_constraints_per_run() {
         "parameters": [{"name": "lC", "low": 0.01, "high": 0.35, "points": 3}],
         "design": {"kind": "grid"},
         "t_span": [0, 0.2], "n_samples": 21,
+        "make_consistent": true,
         "metrics": ["final:q1", "final:q4"]
     }));
     let plan = Plan::new(&s, &compiled).unwrap();
-    let rows = sweep(&model, &compiled, &plan, &[0, 1, 2], 2);
+    let rows = sweep(&compiled, &plan, &[0, 1, 2], 2);
     let msg = rows[0]
         .failure
         .as_deref()
@@ -333,28 +315,28 @@ fn tutorial_geometry_sweeps_solve_the_constraints_per_run() {
 #[test]
 fn a_stopped_sweep_returns_its_finished_rows() {
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     let plan = Plan::new(&lhs_spec(), &compiled).unwrap();
     let all: Vec<usize> = (0..plan.points.len()).collect();
-    let full = sweep(&model, &compiled, &plan, &all, 1);
-    let (stop, done) = (AtomicBool::new(false), AtomicUsize::new(0));
-    let outputs = core::SweepOutputs::new(&plan, &compiled).unwrap();
-    let tick = || {
-        if done.fetch_add(1, Ordering::Relaxed) + 1 == 5 {
+    let full = sweep(&compiled, &plan, &all, 1);
+    let (stop, calls) = (AtomicBool::new(false), AtomicUsize::new(0));
+    let progress = |p: core::Progress| {
+        // one call per finished run, counting up, out of the runs asked for
+        assert_eq!(p.done, calls.fetch_add(1, Ordering::Relaxed) + 1);
+        assert_eq!(p.total, all.len());
+        if p.done == 5 {
             stop.store(true, Ordering::Relaxed);
         }
     };
-    let part = core::run_sweep_until(
-        &compiled,
-        Some(&model),
-        &plan,
-        &outputs,
-        &all,
-        1,
-        &tick,
-        &stop,
-    )
-    .unwrap();
+    let control = core::Control {
+        threads: 1,
+        stop: Some(&stop),
+        progress: Some(&progress),
+    };
+    let part = core::Sweep::new(&compiled, &plan)
+        .unwrap()
+        .run(&all, &control)
+        .unwrap();
     assert!(
         (5..all.len()).contains(&part.len()),
         "{} rows after a stop at 5",
@@ -370,7 +352,7 @@ fn a_stopped_sweep_returns_its_finished_rows() {
 /// simulation of that run (same scenario, same options: bit-identical), and a bad index is named.
 #[test]
 fn selected_runs_keep_their_trajectories() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     let mut s = lhs_spec();
     s.trajectories = Some(core::TrajectorySubset {
         runs: vec![5],
@@ -378,7 +360,7 @@ fn selected_runs_keep_their_trajectories() {
     });
     let plan = Plan::new(&s, &compiled).unwrap();
     let all: Vec<usize> = (0..plan.points.len()).collect();
-    let rows = sweep(&model, &compiled, &plan, &all, 2);
+    let rows = sweep(&compiled, &plan, &all, 2);
     let kept: Vec<usize> = rows
         .iter()
         .filter(|r| r.trajectory.is_some())
@@ -390,7 +372,7 @@ fn selected_runs_keep_their_trajectories() {
         atol: 1e-8,
         ..Default::default()
     };
-    let direct = sinew::simulate(&compiled, &plan.scenario(&compiled, 5), &opts).unwrap();
+    let direct = sinew::simulate(&compiled, &plan.scenario(5), &opts).unwrap();
     let traj = rows[5].trajectory.as_ref().unwrap();
     assert_eq!(traj.t, direct.t);
     assert_eq!(traj.x, direct.x);
@@ -413,7 +395,7 @@ fn selected_runs_keep_their_trajectories() {
 /// damped oscillator's must.
 #[test]
 fn metrics_read_their_outputs_from_a_selection() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     for lanes in [1, 2] {
         let s = spec(json!({
             "parameters": [{"name": "k", "low": 1, "high": 10}, {"name": "c", "low": 0.1, "high": 1}],
@@ -424,7 +406,7 @@ fn metrics_read_their_outputs_from_a_selection() {
         }));
         let plan = Plan::new(&s, &compiled).unwrap();
         let all: Vec<usize> = (0..plan.points.len()).collect();
-        let rows = sweep(&model, &compiled, &plan, &all, 2);
+        let rows = sweep(&compiled, &plan, &all, 2);
         let opts = sinew::SimOptions {
             rtol: 1e-6,
             atol: 1e-8,
@@ -432,7 +414,7 @@ fn metrics_read_their_outputs_from_a_selection() {
         };
         for r in &rows {
             assert!(r.failure.is_none(), "run {}: {:?}", r.run, r.failure);
-            let direct = sinew::simulate(&compiled, &plan.scenario(&compiled, r.run), &opts);
+            let direct = sinew::simulate(&compiled, &plan.scenario(r.run), &opts);
             let direct = direct.unwrap();
             let energy = &direct
                 .outputs
@@ -461,7 +443,7 @@ fn metrics_read_their_outputs_from_a_selection() {
 /// refused with a named field.
 #[test]
 fn two_lane_sweeps_match_the_analytic_solution() {
-    let (model, compiled) = oscillator();
+    let (_, compiled) = oscillator();
     let mut v = json!({
         "parameters": [{"name": "k", "low": 1, "high": 10}, {"name": "c", "low": 0.1, "high": 1}],
         "design": {"kind": "latin_hypercube", "n": 7, "seed": 3},
@@ -472,7 +454,7 @@ fn two_lane_sweeps_match_the_analytic_solution() {
     });
     let plan = Plan::new(&spec(v.clone()), &compiled).unwrap();
     let all: Vec<usize> = (0..plan.points.len()).collect();
-    let rows = sweep(&model, &compiled, &plan, &all, 2);
+    let rows = sweep(&compiled, &plan, &all, 2);
     assert_eq!(rows.len(), 7);
     for r in &rows {
         assert!(r.failure.is_none(), "run {}: {:?}", r.run, r.failure);
@@ -498,7 +480,7 @@ fn two_lane_sweeps_match_the_analytic_solution() {
     for p in order.chunks_exact(2) {
         assert_eq!(rows[p[0]].stats[1], rows[p[1]].stats[1]);
     }
-    let one = core::to_csv(&plan, &sweep(&model, &compiled, &plan, &all, 1));
+    let one = core::to_csv(&plan, &sweep(&compiled, &plan, &all, 1));
     assert_eq!(one, core::to_csv(&plan, &rows));
     v["method"] = json!("radau5");
     let err = Plan::new(&spec(v), &compiled).unwrap_err().to_string();
