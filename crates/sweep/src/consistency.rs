@@ -62,7 +62,8 @@ pub fn check_initial_states(
                 });
             if let Some((index, _)) = worst {
                 let residual = ev.output(0)[index];
-                if !(residual.abs() <= plan.constraint_tolerance) {
+                // NaN counts as a violation
+                if residual.is_nan() || residual.abs() > plan.constraint_tolerance {
                     return Err(SweepError::Inconsistent {
                         run: i,
                         what: level.what,
