@@ -61,6 +61,10 @@ pub struct CompiledModel {
     pub lower_s: f64,
     /// Seconds spent compiling.
     pub compile_s: f64,
+    /// Seconds spent compiling each kernel, named as its C function (`mass_forcing`,
+    /// `outputs`, `rhs`, `jacobian` when built, `holonomic`/`velocity` for the constraint
+    /// levels), in compile order; they add up to about [`Self::compile_s`].
+    pub kernel_compile_s: Vec<(String, f64)>,
 }
 
 /// Layout of the rhs kernel's second output (present when `len() > 0`): the magnitudes of the
@@ -321,15 +325,18 @@ impl CompiledModel {
             ..CompileOptions::default()
         };
         let [mass_forcing, outputs, rhs] = irs;
-        let (mass_forcing, outputs, rhs) = (
-            Kernel::from_ir(mass_forcing, &hot),
-            Kernel::from_ir(outputs, &hot),
-            Kernel::from_ir(rhs, &rhs_options),
-        );
-        let (mass_forcing, outputs, rhs) = (mass_forcing?, outputs?, rhs?);
-        let jacobian = jacobian_ir
-            .map(|ir| Kernel::from_ir(ir, &unpaired))
-            .transpose()?;
+        let mut kernel_compile_s: Vec<(String, f64)> = Vec::new();
+        let mut timed = |ir: Ir, options: &CompileOptions| -> Result<Kernel, Error> {
+            let start = Instant::now();
+            let name = ir.name().to_owned();
+            let k = Kernel::from_ir(ir, options)?;
+            kernel_compile_s.push((name, start.elapsed().as_secs_f64()));
+            Ok(k)
+        };
+        let mass_forcing = timed(mass_forcing, &hot)?;
+        let outputs = timed(outputs, &hot)?;
+        let rhs = timed(rhs, &rhs_options)?;
+        let jacobian = jacobian_ir.map(|ir| timed(ir, &unpaired)).transpose()?;
         let constraints = match constraint_irs {
             Ok(irs) => Ok(irs
                 .into_iter()
@@ -337,7 +344,7 @@ impl CompiledModel {
                     Ok(ConstraintKernel {
                         what,
                         dependent,
-                        kernel: Kernel::from_ir(ir, &unpaired)?,
+                        kernel: timed(ir, &unpaired)?,
                     })
                 })
                 .collect::<Result<Vec<_>, Error>>()?),
@@ -363,22 +370,114 @@ impl CompiledModel {
             constraints,
             lower_s,
             compile_s,
+            kernel_compile_s,
         })
     }
 
-    /// The C source of every kernel (prelude and main function each), for `sinew emit-c`.
+    /// Every kernel as one C translation unit named `unit` and its header (`sinew emit-c`):
+    /// `mass_forcing`, `rhs`, `outputs`, the Jacobian when compiled, and the constraint levels,
+    /// with the layout of each array (the names of the states, inputs, parameters and outputs,
+    /// in order) documented in the header. See [`sinew_jit::emit_c_unit`] for the calling
+    /// convention and the `-DSINEW_MAIN` driver.
+    pub fn c_unit(&self, unit: &str) -> sinew_jit::CUnit {
+        let n = self.n_states();
+        let names = |what: &str, v: &[String]| {
+            if v.is_empty() {
+                format!("no {what}")
+            } else {
+                format!("{what} {}", v.join(", "))
+            }
+        };
+        let common = [
+            ("t".to_owned(), "the time".to_owned()),
+            ("x".to_owned(), names("states", &self.state_names)),
+            ("r".to_owned(), names("inputs", &self.input_names)),
+            ("p".to_owned(), names("parameters", &self.parameter_names)),
+        ];
+        let kernel = |k: &'_ Kernel, summary: &str, more: &[(&str, String)]| {
+            let mut c = sinew_jit::CKernel::new(k.ir());
+            c.summary = summary.to_owned();
+            c.layouts = common.to_vec();
+            c.layouts
+                .extend(more.iter().map(|(a, d)| ((*a).to_owned(), d.clone())));
+            c
+        };
+        let mut kernels = vec![
+            kernel(
+                &self.mass_forcing,
+                "The equations of motion M(t, x, r, p) xdot = F(t, x, r, p).",
+                &[
+                    (
+                        "m",
+                        format!("M, {n}x{n}, row-major: m[i*{n} + j] = M[i][j]"),
+                    ),
+                    ("f", format!("F, {n} values, one per equation")),
+                ],
+            ),
+            kernel(
+                &self.rhs,
+                "xdot = M^-1 F with the solve unrolled (pivots in the order chosen at the initial state).",
+                &[
+                    (
+                        "xdot",
+                        names("derivatives of the states", &self.state_names),
+                    ),
+                    (
+                        "checks",
+                        "the pivots' magnitudes and the block scale (see sinew::RhsChecks)".into(),
+                    ),
+                    (
+                        "verdict",
+                        "1 when the unrolled solve is trustworthy, 0 otherwise".into(),
+                    ),
+                ],
+            ),
+            kernel(
+                &self.outputs,
+                "The model's outputs.",
+                &[("y", names("outputs", &self.output_names))],
+            ),
+        ];
+        if let Some(j) = &self.jacobian {
+            kernels.push(kernel(
+                j,
+                "d(F - M v)/dx at a direction v; with v = xdot, M^-1 times it is the Jacobian of xdot.",
+                &[
+                    ("v", format!("the direction, {n} values")),
+                    ("j", format!("{n}x{n}, row-major: j[i*{n} + k] = d(F - M v)[i]/dx[k]")),
+                ],
+            ));
+        }
+        if let Ok(levels) = &self.constraints {
+            for c in levels {
+                let m = c.dependent.len();
+                let dep: Vec<String> = c
+                    .dependent
+                    .iter()
+                    .map(|&i| self.state_names[i].clone())
+                    .collect();
+                kernels.push(kernel(
+                    &c.kernel,
+                    &format!("The {} constraints g(t, x, r, p) = 0.", c.what),
+                    &[
+                        ("g", format!("the {m} constraint residuals")),
+                        (
+                            "jac",
+                            format!(
+                                "dg/dx_dep, {m}x{m}, row-major, columns the dependent states {}",
+                                dep.join(", ")
+                            ),
+                        ),
+                    ],
+                ));
+            }
+        }
+        sinew_jit::emit_c_unit(unit, &kernels)
+    }
+
+    /// The C source of every kernel: [`Self::c_unit`]'s source, for a unit named `sinew_model`.
     pub fn emit_c(&self) -> String {
-        [
-            Some(&self.mass_forcing),
-            Some(&self.rhs),
-            Some(&self.outputs),
-            self.jacobian.as_ref(),
-        ]
-        .into_iter()
-        .flatten()
-        .map(|k| sinew_jit::emit_c(k.ir()))
-        .collect::<Vec<_>>()
-        .join("\n")
+        self.c_unit("sinew_model").source
     }
 
     /// The state `x0` with its dependent coordinates and speeds changed so that the constraints

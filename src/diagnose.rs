@@ -61,37 +61,51 @@ pub struct Diagnosis {
     pub x: Vec<f64>,
 }
 
+/// A number as messages print it: the shortest text that reads back exactly, in `{:e}` form
+/// from `1e16` up and below `1e-5` (`1e308`, not 309 digits; `1e-8`, not `0.00000001`).
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if x.is_finite() && x != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A vector of numbers as messages print it: `[a, b, …]`, each as [`number`] writes it.
+pub fn numbers(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|&x| number(x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
 impl fmt::Display for Diagnosis {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (value, t) = (number(self.value), number(self.t));
         match self.function.as_str() {
             "state" | "input" | "parameter" | "time" => write!(
                 f,
-                "{} `{}` is {} in {} at t = {}",
-                self.function, self.expression, self.value, self.equation, self.t
+                "{} `{}` is {value} in {} at t = {t}",
+                self.function, self.expression, self.equation
             ),
             "constant" => write!(
                 f,
-                "the model constant {} in {} at t = {}",
-                self.value, self.equation, self.t
+                "the model constant {value} in {} at t = {t}",
+                self.equation
             ),
             "division" => write!(
                 f,
-                "division by {} = {} in {} at t = {}: {}",
-                self.arguments.first().copied().unwrap_or(f64::NAN),
-                self.value,
+                "division by {} = {value} in {} at t = {t}: {}",
+                number(self.arguments.first().copied().unwrap_or(f64::NAN)),
                 self.equation,
-                self.t,
                 self.expression
             ),
             name => {
-                let args: Vec<String> = self.arguments.iter().map(|a| a.to_string()).collect();
+                let args: Vec<String> = self.arguments.iter().map(|&a| number(a)).collect();
                 write!(
                     f,
-                    "{name}({}) = {} in {} at t = {}: {}",
+                    "{name}({}) = {value} in {} at t = {t}: {}",
                     args.join(", "),
-                    self.value,
                     self.equation,
-                    self.t,
                     self.expression
                 )
             }

@@ -22,6 +22,10 @@
 //! two-lane `f64x2` kernel, and an [`OutputSelection`] to evaluate only the outputs you read; [`CompiledModel::consistent_state`] makes initial states consistent with
 //! the constraints on compiled kernels, from any thread. `examples/sweep.rs` builds parameter sweeps
 //! on these.
+//!
+//! Results go to files with [`output`] (CSV, JSON, NumPy `.npy`/`.npz`, Parquet, by extension) and
+//! to pictures with [`plot`] (PNG, SVG). Cargo features, both default: `plot` (plotters) and
+//! `parquet` (the Arrow/Parquet crates); a library user can drop either.
 #![forbid(unsafe_code)]
 
 pub mod compile;
@@ -33,7 +37,9 @@ pub mod init;
 pub mod linsolve;
 pub mod model;
 pub mod native;
+pub mod output;
 pub mod pair;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod selection;
 pub mod simulate;

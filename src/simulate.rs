@@ -59,7 +59,7 @@ pub struct ModelSystem<'a> {
     xdot: Vec<f64>,
     col: Vec<f64>,
     sol: Vec<f64>,
-    /// The first failure seen inside `rhs` (a singular `M`), with its time.
+    /// The latest failure seen inside `rhs` (a singular `M`: its row), with its time.
     failure: Option<(usize, f64)>,
 }
 
@@ -123,7 +123,7 @@ impl<'a> ModelSystem<'a> {
         match self.solver.solve(m, f, dx) {
             Ok(()) => true,
             Err(s) => {
-                self.failure.get_or_insert((s.row, t));
+                self.failure = Some((s.row, t));
                 dx.fill(f64::NAN);
                 false
             }
@@ -418,13 +418,7 @@ impl<'a> Simulator<'a> {
         let failure = match result {
             Ok(()) => None,
             Err(f) => {
-                let msg = match self.sys.failure {
-                    Some((row, t)) => format!(
-                        "singular mass matrix (row {row}) at t = {t}; integrator: {} (last accepted t = {}, x = {:?})",
-                        f.error, f.t, f.x
-                    ),
-                    None => format!("{} (last accepted t = {}, x = {:?})", f.error, f.t, f.x),
-                };
+                let msg = failure_message(&f.error, f.t, &f.x, self.sys.failure);
                 self.solution = *f.solution;
                 Some(msg)
             }
@@ -456,6 +450,43 @@ impl<'a> Simulator<'a> {
                 Err(Error::Integration { message, partial })
             }
         }
+    }
+}
+
+/// The message of a failed integration: what stopped the run (the integrator's error, or the
+/// singular mass matrix that made the derivative non-finite at that very time), the last
+/// accepted time and state, then, marked as such, a singular mass matrix met in the rejected
+/// attempts after that time, or earlier in a step that was rejected (not what stopped the run). Numbers as [`crate::diagnose::number`] prints
+/// them.
+pub fn failure_message(
+    error: &sinew_ode::Error,
+    t: f64,
+    x: &[f64],
+    singular: Option<(usize, f64)>,
+) -> String {
+    use crate::diagnose::{number, numbers};
+    let last = format!("(last accepted t = {}, x = {})", number(t), numbers(x));
+    match (error, singular) {
+        (sinew_ode::Error::NonFiniteDerivative { component, t: te }, Some((row, ts)))
+            if ts == *te =>
+        {
+            format!(
+                "singular mass matrix (row {row}) at t = {}: non-finite derivative in component \
+                 {component} {last}",
+                number(ts)
+            )
+        }
+        (_, Some((row, ts))) if ts > t => format!(
+            "{error} {last}; in the rejected attempts after it: singular mass matrix (row {row}) \
+             at t = {}",
+            number(ts)
+        ),
+        (_, Some((row, ts))) => format!(
+            "{error} {last}; earlier, in a rejected step (not what stopped the run): singular \
+             mass matrix (row {row}) at t = {}",
+            number(ts)
+        ),
+        (_, None) => format!("{error} {last}"),
     }
 }
 
@@ -542,5 +573,58 @@ pub(crate) fn eval_outputs(
         for ((_, c), v) in out.iter_mut().zip(ev.output(0)) {
             c.push(*v);
         }
+    }
+}
+
+#[cfg(test)]
+mod failure_message_tests {
+    use super::failure_message;
+    use sinew_ode::Error as OdeError;
+
+    /// The issue's case: a singular `M` met at a time before the last accepted step (in a step
+    /// that was then rejected) is not what stopped the run: the step-size failure leads, with the
+    /// last accepted time and state, and the singular matrix follows, marked as earlier.
+    #[test]
+    fn what_stopped_the_run_leads() {
+        let e = OdeError::StepSizeTooSmall {
+            t: 4.127296149802022,
+            h: 9.06e-15,
+        };
+        let m = failure_message(
+            &e,
+            4.127296149802022,
+            &[1e308, -0.5],
+            Some((8, 4.12729614857032)),
+        );
+        assert_eq!(
+            m,
+            "step size 9.06e-15 too small at t = 4.127296149802022 (last accepted t = \
+             4.127296149802022, x = [1e308, -0.5]); earlier, in a rejected step (not what \
+             stopped the run): singular mass matrix (row 8) at t = 4.12729614857032"
+        );
+        // Met in the attempts after the last accepted step: reported as such.
+        let m = failure_message(&e, 1.0, &[2.0], Some((0, 1.5)));
+        assert!(
+            m.ends_with(
+                "; in the rejected attempts after it: singular mass matrix (row 0) at t = 1.5"
+            ),
+            "{m}"
+        );
+        // The singular matrix that made the derivative non-finite at that time is the cause.
+        let e = OdeError::NonFiniteDerivative {
+            component: 0,
+            t: 0.25,
+        };
+        let m = failure_message(&e, 0.0, &[1.0], Some((0, 0.25)));
+        assert_eq!(
+            m,
+            "singular mass matrix (row 0) at t = 0.25: non-finite derivative in component 0 \
+             (last accepted t = 0, x = [1])"
+        );
+        let m = failure_message(&e, 0.0, &[1.0], None);
+        assert_eq!(
+            m,
+            "non-finite derivative in component 0 at t = 0.25 (last accepted t = 0, x = [1])"
+        );
     }
 }

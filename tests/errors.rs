@@ -578,3 +578,14 @@ fn input_schedule_wrong_type() {
     let e = s.validate(0, "input_schedule").expect_err("rejected");
     documented(&e.to_string(), &["input_schedule.type", "`linear`"]);
 }
+
+#[test]
+fn nan_token_in_a_scenario() {
+    let text = "{\n  \"t_span\": [0, 1],\n  \"initial_state\": [NaN]\n}";
+    let e = sinew::import::parse_scenario(text).err().expect("rejected");
+    assert!(
+        matches!(&e, ImportError::NonFiniteToken { token, line: 3, column: 21 } if token == "NaN"),
+        "{e:?}"
+    );
+    documented(&e.to_string(), &["NaN", "line 3"]);
+}

@@ -275,9 +275,15 @@ fn non_finite_values_name_the_parameter_or_state() {
         }
         other => panic!("{other:?}"),
     }
-    // A bare NaN anywhere else stays a JSON syntax error.
+    // A bare NaN anywhere else is named, with its line, as not JSON.
     let t = text(&tiny()).replace("\"tiny\"", "NaN");
-    assert!(matches!(parse_model(&t), Err(ImportError::Json { .. })));
+    match parse_model(&t) {
+        Err(ImportError::NonFiniteToken { token, line, .. }) => {
+            assert_eq!(token, "NaN");
+            assert_eq!(line, 1 + t[..t.find("NaN").unwrap()].matches('\n').count());
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]

@@ -31,6 +31,19 @@ pub enum ImportError {
         /// What serde_json reported.
         message: String,
     },
+    /// A bare `NaN`, `Infinity` or `-Infinity` token, as Python's `json.dump` writes a non-finite
+    /// float: not a number in JSON.
+    #[error(
+        "{token} is not a number in JSON: write null or a string (line {line}, column {column})"
+    )]
+    NonFiniteToken {
+        /// The token found.
+        token: String,
+        /// 1-based line of the token.
+        line: usize,
+        /// 1-based column of the token.
+        column: usize,
+    },
     /// The `format` field is not the expected one.
     #[error("unsupported format `{found}`: expected `{expected}`")]
     Format {

@@ -49,7 +49,7 @@ pub(crate) fn explain(text: &str, e: &serde_json::Error, expected: &'static str)
             expected,
             found: format.unwrap_or_default(),
         },
-        _ => ImportError::json(e),
+        _ => error(text, e),
     }
 }
 
@@ -61,12 +61,10 @@ pub(crate) fn parse_doc<T: DeserializeOwned>(
     serde_json::from_str(text).map_err(|e| explain(text, &e, expected))
 }
 
-/// `text` with every bare `NaN`, `Infinity` and `-Infinity` token outside strings quoted, or `None`
-/// if there is none.
-pub(crate) fn quote_nonfinite(text: &str) -> Option<String> {
+/// Every bare `NaN`, `Infinity` and `-Infinity` token outside strings: its byte offset and text.
+fn nonfinite_tokens(text: &str) -> Vec<(usize, &'static str)> {
     let b = text.as_bytes();
-    let mut out = String::new();
-    let mut copied = 0; // bytes of `text` already in `out`
+    let mut found = Vec::new();
     let (mut i, mut in_str) = (0, false);
     while i < b.len() {
         if in_str {
@@ -90,21 +88,60 @@ pub(crate) fn quote_nonfinite(text: &str) -> Option<String> {
             .find(|t| b[i..].starts_with(t.as_bytes()));
         match token {
             Some(t) => {
-                out.push_str(&text[copied..i]);
-                out.push('"');
-                out.push_str(t);
-                out.push('"');
+                found.push((i, t));
                 i += t.len();
-                copied = i;
             }
             None => i += 1,
         }
     }
-    if copied == 0 {
+    found
+}
+
+/// `text` with every bare `NaN`, `Infinity` and `-Infinity` token outside strings quoted, or `None`
+/// if there is none.
+pub(crate) fn quote_nonfinite(text: &str) -> Option<String> {
+    let tokens = nonfinite_tokens(text);
+    if tokens.is_empty() {
         return None;
+    }
+    let mut out = String::with_capacity(text.len() + 2 * tokens.len());
+    let mut copied = 0;
+    for (i, t) in tokens {
+        out.push_str(&text[copied..i]);
+        out.push('"');
+        out.push_str(t);
+        out.push('"');
+        copied = i + t.len();
     }
     out.push_str(&text[copied..]);
     Some(out)
+}
+
+/// The error of a document serde_json rejected: [`ImportError::NonFiniteToken`] when the first
+/// bare `NaN`/`Infinity` token comes at or before the syntax error (it is what serde_json choked
+/// on), else [`ImportError::Json`] with its position.
+pub(crate) fn error(text: &str, e: &serde_json::Error) -> ImportError {
+    if e.is_syntax() {
+        if let Some(&(offset, token)) = nonfinite_tokens(text).first() {
+            let before = &text[..offset];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+            if (line, column) <= (e.line(), e.column()) {
+                return ImportError::NonFiniteToken {
+                    token: token.to_owned(),
+                    line,
+                    column,
+                };
+            }
+        }
+    }
+    ImportError::json(e)
+}
+
+/// Parses a JSON document of any shape (a points file, a sweep file), with [`error`]'s reports:
+/// floats correctly rounded, a bare `NaN` or `Infinity` named with its line.
+pub fn parse_json<T: DeserializeOwned>(text: &str) -> Result<T, ImportError> {
+    serde_json::from_str(text).map_err(|e| error(text, &e))
 }
 
 /// A JSON number, or one of the strings `"NaN"`, `"Infinity"`, `"-Infinity"` (what
@@ -154,5 +191,28 @@ mod tests {
             r#"{"a": ["NaN", "-Infinity", 1], "NaN": "x NaN \" Infinity"}"#
         );
         assert_eq!(quote_nonfinite(r#"{"NaN": 1}"#), None);
+    }
+}
+
+#[cfg(test)]
+mod token_tests {
+    use super::*;
+
+    #[test]
+    fn a_bare_token_is_named_with_its_line() {
+        let t = "{\n  \"a\": [1,\n   NaN]}";
+        let e = serde_json::from_str::<serde_json::Value>(t).unwrap_err();
+        match error(t, &e) {
+            ImportError::NonFiniteToken {
+                token,
+                line,
+                column,
+            } => assert_eq!((token.as_str(), line, column), ("NaN", 3, 4)),
+            other => panic!("{other}"),
+        }
+        // A syntax error before the token is reported as itself.
+        let t = "{\"a\": [1,, NaN]}";
+        let e = serde_json::from_str::<serde_json::Value>(t).unwrap_err();
+        assert!(matches!(error(t, &e), ImportError::Json { .. }));
     }
 }

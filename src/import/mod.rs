@@ -22,8 +22,11 @@
 //! Python wrote them as `NaN`/`Infinity`), partition indices out of range or repeated, and in the
 //! expressions: syntax errors, unsupported nodes, nesting deeper than [`MAX_DEPTH`], undeclared
 //! symbols or functions, and derivatives. Expression errors name the field (`mass_matrix[3][2]`,
-//! `forcing[5]`, `outputs.F_T_biceps`) and the character offset in its string. In a checks or
-//! scenario file, Python's `NaN`/`Infinity` literals are plain JSON errors (line and column).
+//! `forcing[5]`, `outputs.F_T_biceps`) and the character offset in its string. In a checks,
+//! scenario or points file, Python's bare `NaN`/`Infinity` literals are
+//! [`ImportError::NonFiniteToken`] (with their line and column). Floats are read correctly rounded
+//! (serde_json's `float_roundtrip`): a number printed by Python's `repr` or Rust reads back bit
+//! for bit.
 //!
 //! # Supported nodes
 //!
@@ -57,6 +60,7 @@ pub use checks::{CHECKS_FORMAT, Checks, Point, PointValues, load_checks, parse_c
 pub use error::ImportError;
 pub use evaluate::Evaluation;
 pub use format::{MODEL_FORMAT, parse_model};
+pub use json::parse_json;
 pub use ordered::OrderedMap;
 pub use scenario::{InputSchedule, Scenario, load_scenario, parse_scenario};
 pub use srepr::MAX_DEPTH;

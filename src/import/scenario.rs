@@ -269,5 +269,5 @@ pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario, ImportError> {
 
 /// Parses a scenario from JSON text.
 pub fn parse_scenario(text: &str) -> Result<Scenario, ImportError> {
-    serde_json::from_str(text).map_err(|e| ImportError::json(&e))
+    super::json::parse_json(text)
 }

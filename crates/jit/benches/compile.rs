@@ -2,8 +2,7 @@
 //! 10^5 IR operations: `cargo bench -p sinew-jit --bench compile`.
 #![allow(missing_docs)] // `criterion_group!` generates an undocumented `pub fn`
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sinew_jit_testkit as common;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sinew_jit::{CompileOptions, Ir, Kernel};

@@ -10,8 +10,7 @@
 //! argument sets per call. Throughput ratio = 2 × scalar time / two-lane time (target ≥ 1.6).
 #![allow(missing_docs)] // `criterion_group!` generates an undocumented `pub fn`
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sinew_jit_testkit as common;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use sinew_jit::{CompileOptions, Ir, Kernel};

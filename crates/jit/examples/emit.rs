@@ -2,8 +2,7 @@
 //! bench links with `--features c-baseline`): `cargo run -p sinew-jit --example emit`.
 //! With arguments `NODES SEED` it prints one synthetic kernel's C to stdout instead.
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sinew_jit_testkit as common;
 
 /// The baseline kernels: (name, nodes, seed), as the benches build them.
 const BASELINE: [(&str, usize, u64); 2] = [("synthetic_1k", 200, 1), ("synthetic_10k", 2000, 1)];

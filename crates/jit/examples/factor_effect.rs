@@ -3,8 +3,7 @@
 //! and compile time, and evaluation time (minimum of 7 runs):
 //! `cargo run --release -p sinew-jit --example factor_effect`.
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sinew_jit_testkit as common;
 
 use std::time::Instant;
 

@@ -1,8 +1,7 @@
 //! Lowers and compiles synthetic model-like kernels of growing size and prints the phase timings:
 //! `cargo run --release -p sinew-jit --example sizes [nodes...]`.
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sinew_jit_testkit as common;
 
 use std::time::Instant;
 

@@ -5,8 +5,7 @@
 //! `eval` bench) drift with the load of other jobs between its sequential runs.
 //! `cargo run --release -p sinew-jit --example x2_ratio [BATCHES]`.
 
-#[path = "../tests/common/mod.rs"]
-mod common;
+use sinew_jit_testkit as common;
 
 use std::hint::black_box;
 use std::time::Instant;

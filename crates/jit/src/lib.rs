@@ -49,7 +49,9 @@
 //!   after a constant array was written. [`EvaluatorX2`] / [`Kernel::eval_x2`] run the two-lane
 //!   (`f64x2`) variant ([`CompileOptions::x2`]): element `k` of every array is `[lane0, lane1]`.
 //! - [`Kernel`] is `Send + Sync` and cheap to clone; the code is freed with the last handle.
-//! - [`emit_c`] writes the same IR as C (bit-identical results with gcc `-O2 -ffp-contract=off`).
+//! - [`emit_c_unit`] writes kernels as one C translation unit (one preamble of `static inline`
+//!   helpers) and a header documenting their signatures and array layouts, with a `-DSINEW_MAIN`
+//!   driver; [`emit_c`] one kernel. Bit-identical results with gcc `-O2 -ffp-contract=off`.
 //!
 //! ## The two-lane variant and inline math
 //! [`EvaluatorX2`] / [`Kernel::eval_x2`] run `f64x2` code: every arithmetic operation, `sqrt`,
@@ -113,7 +115,7 @@ mod rewrite;
 mod spec;
 mod vmath;
 
-pub use emit_c::emit_c;
+pub use emit_c::{C_BUILD, CKernel, CUnit, emit_c, emit_c_unit};
 pub use error::{JitError, Result};
 pub use evaluator::{Evaluator, EvaluatorX2};
 pub use ir::{ArrayDecl, F64, Function, Inst, Ir, OpCounts, OpKind, Value};

@@ -24,7 +24,7 @@
 //! bit with the interpreter on the default, factored IR; the factored-vs-unfactored rounding bound
 //! is tested on products, where it is provable, in `tests/factor.rs`.
 
-mod common;
+use sinew_jit_testkit as common;
 
 use common::{same, ulps};
 use proptest::prelude::*;

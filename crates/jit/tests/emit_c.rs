@@ -3,7 +3,7 @@
 //! Each kernel's C is compiled together with a generated `main` that evaluates baked-in inputs
 //! (as bit patterns) and prints the outputs' bit patterns. Skipped, with a message, without gcc.
 
-mod common;
+use sinew_jit_testkit as common;
 
 use std::fmt::Write;
 use std::path::PathBuf;

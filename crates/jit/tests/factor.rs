@@ -8,7 +8,7 @@
 //! other (an ulp of `x` exceeds `|x|·2^-53`). Inputs stay in `±[0.5, 2]` so nothing overflows or
 //! goes subnormal, where the relative bound would not hold.
 
-mod common;
+use sinew_jit_testkit as common;
 
 use common::{same, ulps};
 use proptest::prelude::*;

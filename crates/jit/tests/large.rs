@@ -1,7 +1,7 @@
 //! A 10^5-operation kernel compiles (in chunks) and agrees with the interpreter bit for bit.
 //! (Compile time is measured by the `compile` bench, not asserted here: tests are not timing-based.)
 
-mod common;
+use sinew_jit_testkit as common;
 
 use common::{same, synthetic, synthetic_inputs};
 use sinew_jit::{CompileOptions, Ir, Kernel};

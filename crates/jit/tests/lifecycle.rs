@@ -1,6 +1,6 @@
 //! Memory and threads: compiled code is freed with the last handle; one kernel serves many threads.
 
-mod common;
+use sinew_jit_testkit as common;
 
 use std::sync::Arc;
 

@@ -4,7 +4,7 @@
 //! kernel and within 2 ulp of the library in `tests/vmath.rs`), an unpaired one what the library
 //! computes; a call must never pair with one that depends on it.
 
-mod common;
+use sinew_jit_testkit as common;
 
 use common::{Rng, same, ulps};
 use sinew_jit::{CompileOptions, Ir, Kernel, KernelSpec};

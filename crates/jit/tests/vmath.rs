@@ -12,7 +12,7 @@
 //! Every test also checks that the two-lane results equal the scalar inline results bit for bit:
 //! the same instruction sequence is emitted for one and two lanes.
 
-mod common;
+use sinew_jit_testkit as common;
 
 use common::{Rng, same, ulps};
 use sinew_jit::{CompileOptions, Kernel, KernelSpec};

@@ -1,13 +1,17 @@
-//! Shared test and bench support: a seeded PRNG, synthetic model-like kernels, ulp distances.
-#![allow(dead_code)]
+//! Shared test and bench support of `sinew-jit` (its tests, benches and examples depend on it):
+//! a seeded PRNG, synthetic model-like kernels, ulp distances.
 
 use sinew_jit::KernelSpec;
 use sinew_sym::{Arena, Expr};
 
 /// SplitMix64: small, seeded, good enough for synthetic models.
-pub struct Rng(pub u64);
+pub struct Rng(
+    /// The state (the seed at the start).
+    pub u64,
+);
 
 impl Rng {
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
@@ -33,11 +37,15 @@ impl Rng {
 /// with parameters, trigonometry of coordinate sums, square roots of squared lengths, quotients
 /// and the odd `exp`, `max` or piecewise term. Outputs `f` (2n values) collect everything.
 pub struct Synthetic {
+    /// The expressions.
     pub arena: Arena,
+    /// The kernel: inputs `t`, `x` (the `q` then the `u`), `r`, parameters `p`; its outputs.
     pub spec: KernelSpec,
+    /// Lengths of the four input arrays.
     pub n_inputs: [usize; 4],
 }
 
+/// A synthetic kernel of about `nodes` intermediate expressions, named `synthetic`.
 pub fn synthetic(nodes: usize, seed: u64) -> Synthetic {
     synthetic_named(nodes, seed, "synthetic")
 }
