@@ -394,17 +394,23 @@ impl CompiledModel {
             ("r".to_owned(), names("inputs", &self.input_names)),
             ("p".to_owned(), names("parameters", &self.parameter_names)),
         ];
-        let kernel = |k: &'_ Kernel, summary: &str, more: &[(&str, String)]| {
+        fn with_layouts<'k>(
+            k: &'k Kernel,
+            common: &[(String, String)],
+            summary: &str,
+            more: &[(&str, String)],
+        ) -> sinew_jit::CKernel<'k> {
             let mut c = sinew_jit::CKernel::new(k.ir());
             c.summary = summary.to_owned();
             c.layouts = common.to_vec();
             c.layouts
                 .extend(more.iter().map(|(a, d)| ((*a).to_owned(), d.clone())));
             c
-        };
+        }
         let mut kernels = vec![
-            kernel(
+            with_layouts(
                 &self.mass_forcing,
+                &common,
                 "The equations of motion M(t, x, r, p) xdot = F(t, x, r, p).",
                 &[
                     (
@@ -414,8 +420,9 @@ impl CompiledModel {
                     ("f", format!("F, {n} values, one per equation")),
                 ],
             ),
-            kernel(
+            with_layouts(
                 &self.rhs,
+                &common,
                 "xdot = M^-1 F with the solve unrolled (pivots in the order chosen at the initial state).",
                 &[
                     (
@@ -432,15 +439,17 @@ impl CompiledModel {
                     ),
                 ],
             ),
-            kernel(
+            with_layouts(
                 &self.outputs,
+                &common,
                 "The model's outputs.",
                 &[("y", names("outputs", &self.output_names))],
             ),
         ];
         if let Some(j) = &self.jacobian {
-            kernels.push(kernel(
+            kernels.push(with_layouts(
                 j,
+                &common,
                 "d(F - M v)/dx at a direction v; with v = xdot, M^-1 times it is the Jacobian of xdot.",
                 &[
                     ("v", format!("the direction, {n} values")),
@@ -456,8 +465,9 @@ impl CompiledModel {
                     .iter()
                     .map(|&i| self.state_names[i].clone())
                     .collect();
-                kernels.push(kernel(
+                kernels.push(with_layouts(
                     &c.kernel,
+                    &common,
                     &format!("The {} constraints g(t, x, r, p) = 0.", c.what),
                     &[
                         ("g", format!("the {m} constraint residuals")),
