@@ -282,7 +282,8 @@ fn non_finite_values_name_the_parameter_or_state() {
             assert_eq!(token, "NaN");
             assert_eq!(line, 1 + t[..t.find("NaN").unwrap()].matches('\n').count());
         }
-        other => panic!("{other:?}"),
+        Err(other) => panic!("{other:?}"),
+        Ok(_) => panic!("accepted a bare NaN"),
     }
 }
 
