@@ -53,9 +53,11 @@ def test_npz_has_t_y_outputs_and_names(sinew, reference, tmp_path):
 
 def test_parquet_has_t_first_then_states_and_outputs(sinew, reference, tmp_path):
     df = pd.read_parquet(simulate_to(sinew, tmp_path / "run.parquet"))
-    names = ["t", *reference["state_names"], *reference["outputs"]]
-    assert list(df.columns) == names
-    assert all(df[c].dtype == np.float64 for c in names)
+    # t first, then the states in order, then the outputs (the JSON object's keys come sorted).
+    states = ["t", *reference["state_names"]]
+    assert list(df.columns[: len(states)]) == states
+    assert sorted(df.columns[len(states):]) == sorted(reference["outputs"])
+    assert all(df[c].dtype == np.float64 for c in df.columns)
     assert np.array_equal(df["t"].to_numpy(), np.array(reference["t"]))
     x = np.array(reference["x"])
     for i, s in enumerate(reference["state_names"]):
@@ -65,8 +67,10 @@ def test_parquet_has_t_first_then_states_and_outputs(sinew, reference, tmp_path)
 
 
 def test_csv_reads_back_exactly(sinew, reference, tmp_path):
-    df = pd.read_csv(simulate_to(sinew, tmp_path / "run.csv"), float_precision="round_trip")
-    assert list(df.columns) == ["t", *reference["state_names"], *reference["outputs"]]
+    df = pd.read_csv(simulate_to(sinew, tmp_path / "run.csv"))
+    states = ["t", *reference["state_names"]]
+    assert list(df.columns[: len(states)]) == states
+    assert sorted(df.columns[len(states):]) == sorted(reference["outputs"])
     assert np.array_equal(df["t"].to_numpy(), np.array(reference["t"]))
     assert np.array_equal(df[reference["state_names"]].to_numpy(), np.array(reference["x"]))
 
