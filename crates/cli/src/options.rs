@@ -68,10 +68,10 @@ pub struct SolverArgs {
     #[arg(long, default_value = "dopri5", value_parser = parse_method)]
     pub method: Method,
     /// Relative tolerance (positive; raised to 100·ε ≈ 2.2e-14 if smaller, with a warning).
-    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     pub rtol: f64,
     /// Absolute tolerance (positive).
-    #[arg(long, default_value_t = 1e-8, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
     pub atol: f64,
 }
 

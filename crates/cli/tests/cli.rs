@@ -439,9 +439,10 @@ fn stderr_of(args: &[&str], code: i32) -> String {
     err
 }
 
-fn decay_model() -> PathBuf {
+/// `x' = -k x`, `k = 1`, written to a file of its own per caller (tests run in parallel).
+fn decay_model(tag: &str) -> PathBuf {
     tmp(
-        "decay.json",
+        &format!("decay_{tag}.json"),
         &tiny_model(
             "Mul(Integer(-1), Symbol('k'), Function('x')(Symbol('t')))",
             "1.0",
@@ -463,7 +464,7 @@ fn final_state(args: &[&str]) -> f64 {
 
 #[test]
 fn tolerances_negative_in_both_spellings_and_floored_when_tiny() {
-    let m = decay_model();
+    let m = decay_model("d1");
     let m = m.to_str().unwrap();
     let mut all = String::new();
     for args in [
@@ -508,7 +509,7 @@ fn tolerances_negative_in_both_spellings_and_floored_when_tiny() {
 fn tiny_rtol_is_raised_with_a_warning() {
     // The row's wording is checked with the run above; this one checks the floor is a floor:
     // an rtol just above it is used unchanged (no warning).
-    let m = decay_model();
+    let m = decay_model("d2");
     let out = sinew(&[
         "simulate",
         m.to_str().unwrap(),
@@ -527,7 +528,7 @@ fn tiny_rtol_is_raised_with_a_warning() {
 
 #[test]
 fn method_names_any_case_with_scipy_aliases() {
-    let m = decay_model();
+    let m = decay_model("d3");
     let m = m.to_str().unwrap();
     let exact = (-1f64).exp();
     for name in [
@@ -552,7 +553,7 @@ fn method_names_any_case_with_scipy_aliases() {
 
 #[test]
 fn nan_tokens_in_json_files_are_named_with_their_line() {
-    let m = decay_model();
+    let m = decay_model("d4");
     let m = m.to_str().unwrap();
     let scen = tmp(
         "nan_scenario.json",
@@ -667,7 +668,7 @@ fn every_subcommand_has_runnable_examples_and_version() {
 
 #[test]
 fn unsupported_extensions_are_refused_before_the_run() {
-    let m = decay_model();
+    let m = decay_model("d5");
     let m = m.to_str().unwrap();
     let dir = std::env::temp_dir().join(format!("sinew-cli-{}", std::process::id()));
     let xlsx = dir.join("run.xlsx");
@@ -825,7 +826,7 @@ fn emit_c_writes_source_and_header_that_compile() {
     let c = dir.join("decay.c");
     let out = sinew(&[
         "emit-c",
-        decay_model().to_str().unwrap(),
+        decay_model("d6").to_str().unwrap(),
         "--out",
         c.to_str().unwrap(),
     ]);
@@ -873,7 +874,7 @@ fn emit_c_writes_source_and_header_that_compile() {
     assert_eq!(String::from_utf8_lossy(&res.stdout), "-2\n-6\n");
     let out = sinew(&[
         "emit-c",
-        decay_model().to_str().unwrap(),
+        decay_model("d7").to_str().unwrap(),
         "--out",
         dir.join("x.txt").to_str().unwrap(),
     ]);
