@@ -70,7 +70,7 @@ pub enum Error {
     },
     /// The integration stopped early. What stopped it comes first; the partial trajectory (every
     /// sample up to the last accepted step) is kept.
-    #[error("integration failed: {}", crate::simulate::failure_message(source, *t, x, singular_mass.as_ref()))]
+    #[error("integration failed: {}", crate::simulate::failure_message(source, *t, x, *singular_mass))]
     Integration {
         /// What stopped the integrator.
         source: sinew_ode::Error,
@@ -86,13 +86,3 @@ pub enum Error {
     },
 }
 
-/// A number as messages print it: as Rust prints it (shortest round-trip) when that is short, in
-/// exponent form when it is huge or tiny (a state of `1e308` is not 309 digits).
-pub(crate) fn number(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}

@@ -585,3 +585,14 @@ fn input_schedule_wrong_type() {
     assert!(matches!(e, ImportError::Json { .. }), "{e:?}");
     documented(&e.to_string(), &["`linear`", "`piecewise_constant`"]);
 }
+
+#[test]
+fn nan_token_in_a_scenario() {
+    let text = "{\n  \"t_span\": [0, 1],\n  \"initial_state\": [NaN]\n}";
+    let e = sinew::import::parse_scenario(text).err().expect("rejected");
+    assert!(
+        matches!(&e, ImportError::NonFiniteToken { token, line: 3, column: 21 } if token == "NaN"),
+        "{e:?}"
+    );
+    documented(&e.to_string(), &["NaN", "line 3"]);
+}

@@ -45,6 +45,19 @@ pub enum ImportError {
         /// 1-based column just after the key.
         column: usize,
     },
+    /// A bare `NaN`, `Infinity` or `-Infinity` token, as Python's `json.dump` writes a non-finite
+    /// float: not a number in JSON.
+    #[error(
+        "{token} is not a number in JSON: write null or a string (line {line}, column {column})"
+    )]
+    NonFiniteToken {
+        /// The token found.
+        token: String,
+        /// 1-based line of the token.
+        line: usize,
+        /// 1-based column of the token.
+        column: usize,
+    },
     /// The `format` field is not the expected one.
     #[error("unsupported format `{found}`: expected `{expected}`")]
     Format {

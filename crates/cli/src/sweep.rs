@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 use sinew_sweep::command::{Job, TUTORIAL, message, parse_shard, run_job, run_merge};
 
-use super::Fail;
+use crate::fail::Fail;
 
 const EXAMPLES: &str = "\
 Examples:
