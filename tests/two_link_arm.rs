@@ -204,12 +204,8 @@ fn trajectory_matches_scipy() {
     let checks = load_checks(format!("{DATA}/two_link_arm_checks.json")).unwrap();
     let sc = &checks.scenarios[0];
     let scenario = Scenario {
-        name: sc.name.clone(),
-        t_span: sc.t_span,
-        t_eval: sc.t_eval.clone(),
-        initial_state: sc.initial_state.clone().map(Into::into),
-        input_schedule: sc.input_schedule.clone(),
-        ..Scenario::default()
+        parameter_values: None,
+        ..sc.scenario.clone()
     };
     let opts = SimOptions {
         method: Method::Dop853,

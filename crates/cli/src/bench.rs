@@ -134,7 +134,7 @@ pub fn run(a: &BenchArgs) -> Result<(), Fail> {
     let mut failure = None;
     if let Some(p) = &a.scenario {
         let sc = load_scenario(p)?;
-        sc.validate(&model, "scenario")?;
+        sc.validate(&model.signature()).map_err(Error::from)?;
         // A warm, reused workspace and trajectory (as in a sweep: no allocation per run); the
         // median of 21 runs, with the outputs at every sample and without.
         let median = |outputs: bool| -> Result<(f64, usize), Error> {
@@ -165,7 +165,8 @@ pub fn run(a: &BenchArgs) -> Result<(), Fail> {
                     opts.atol
                 ));
             }
-            Err(Error::Integration { message, .. }) => {
+            Err(Error::Integration { partial, .. }) => {
+                let message = partial.failure.unwrap_or_default();
                 let message = integration_failure(&model, &compiled, &sc, &opts, message);
                 doc["simulate_failure"] = json!(message);
                 failure = Some(Fail {

@@ -1,7 +1,7 @@
 //! The message of a failed integration, with the origin of a non-finite value appended: one
 //! function, [`integration_failure`], so that the facade's typed failure can be read in one place.
 
-use sinew::import::Scenario;
+use sinew::Scenario;
 use sinew::{CompiledModel, OdeModel, SimOptions};
 
 /// `message` of a failed integration (the facade's: what stopped the run, the last accepted time

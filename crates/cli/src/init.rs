@@ -27,15 +27,8 @@ pub fn run(a: &InitArgs) -> Result<(), Fail> {
     let (model, scen) = (&a.model, a.scenario.as_deref());
     let (model, _) = load(model)?;
     let sc = scenario(scen)?;
-    sc.validate(&model, "scenario")?;
-    let x0 = sc
-        .initial_state
-        .clone()
-        .unwrap_or_else(|| model.initial_state.clone());
-    let p = sc
-        .parameter_values
-        .clone()
-        .unwrap_or_else(|| model.parameter_values.clone());
+    sc.validate(&model.signature()).map_err(Error::from)?;
+    let (x0, p) = sc.values(&model.signature()).map_err(Error::from)?;
     let x = consistent_state(&model, &x0, &p, InitOptions::default()).map_err(Error::from)?;
     let text = json!({"state_names": model.state_names, "initial_state": x});
     write_text("-", &text.to_string())

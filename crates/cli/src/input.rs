@@ -4,7 +4,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use sinew::OdeModel;
-use sinew::import::{Scenario, load_model, load_scenario};
+use sinew::Scenario;
+use sinew::import::{load_model, load_scenario};
 
 use crate::fail::{Fail, bad};
 

@@ -57,7 +57,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Fail> {
     let opts = a.solver.sim_options()?;
     let (model, parse_s) = load(&a.model)?;
     let mut sc = scenario(a.scenario.as_deref())?;
-    sc.validate(&model, "scenario")?;
+    sc.validate(&model.signature()).map_err(Error::from)?;
     if let Some(t1) = a.t_end {
         let t0 = sc.t_span.map_or(0.0, |s| s[0]);
         sc.t_span = Some([t0, t1]);
@@ -70,7 +70,8 @@ pub fn run(a: &SimulateArgs) -> Result<(), Fail> {
     )?;
     let (mut traj, err) = match simulate(&compiled, &sc, &opts) {
         Ok(t) => (t, None),
-        Err(Error::Integration { message, partial }) => {
+        Err(Error::Integration { partial, .. }) => {
+            let message = partial.failure.clone().unwrap_or_default();
             let message = integration_failure(&model, &compiled, &sc, &opts, message);
             let mut traj = *partial;
             traj.failure = Some(message.clone());

@@ -33,7 +33,7 @@ interrupted (Ctrl-C: the finished rows are written; --resume FILE runs the other
 input.";
 
 /// `sinew sweep` arguments.
-#[derive(Args)]
+#[derive(Args, Clone)]
 #[command(
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true,
@@ -74,7 +74,7 @@ pub struct SweepArgs {
     trajectories: Option<PathBuf>,
 }
 
-#[derive(Subcommand)]
+#[derive(Subcommand, Clone)]
 enum SweepCommand {
     /// Merge shard CSVs into one, checking that no run is missing or duplicated.
     Merge {

@@ -77,6 +77,7 @@ impl Plan {
             rtol: spec.rtol.unwrap_or(defaults.rtol),
             atol: spec.atol.unwrap_or(defaults.atol),
             max_steps: spec.max_steps.unwrap_or(defaults.max_steps),
+            ..defaults
         };
         for (name, v) in [("rtol", options.rtol), ("atol", options.atol)] {
             if !(v.is_finite() && v > 0.0) {
