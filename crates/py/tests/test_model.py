@@ -43,7 +43,9 @@ def test_names_and_defaults(reference_model):
 def test_consistent_state_matches_cli(reference_model, cli):
     x = reference_model.consistent_state()
     rust = json.loads(cli("init", DATA / "arm_lever.json"))
-    assert x.tolist() == rust["initial_state"]
+    # `sinew init` runs the same damped Newton on the symbolic interpreter, the package on the
+    # compiled constraint kernels: both stop below a 1e-13 residual, so the roots agree to ~1e-13
+    assert np.max(np.abs(x - np.array(rust["initial_state"]))) < 1e-12
     # the holonomic constraints hold (the tutorial's fsolve reaches 1e-12): the state the
     # SymPy reference starts from, within its fsolve tolerance
     assert np.max(np.abs(x[:4] - np.array(scenario(json.loads(

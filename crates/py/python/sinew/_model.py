@@ -372,13 +372,13 @@ class Model:
         return self._c.jacobian_function(list(self._parameters(parameters)), *self._inputs(inputs))
 
     def sweep(self, parameters, metrics, t_span, x0=None, inputs=None, method="dopri5",
-              rtol=1e-6, atol=1e-8, threads=None, t_eval=None):
+              rtol=1e-6, atol=1e-8, threads=None, t_eval=None, max_steps=1_000_000):
         """Many runs: ``parameters`` maps names to equal-length arrays (run i
         takes entry i of each); returns ``{metric: array, "status": ...,
         "nfev": ...}`` with one entry per run.  See :mod:`sinew._sweep`."""
         from ._sweep import sweep
         return sweep(self, parameters, metrics, t_span, x0=x0, inputs=inputs, method=method,
-                     rtol=rtol, atol=atol, threads=threads, t_eval=t_eval)
+                     rtol=rtol, atol=atol, threads=threads, t_eval=t_eval, max_steps=max_steps)
 
     # -- pickling ------------------------------------------------------------
     def __reduce__(self):

@@ -249,7 +249,9 @@ def from_sympy(obj=None, *, musculotendons=(), states=None, rhs=None, mass_matri
         p = list(values)
     else:
         p = sorted(w.symbols)
-    unknown = [k for k in values if k not in w.symbols and k not in p]
+    # a value for a symbol the equations do not contain is a mistake (unless declared)
+    declared = set(w.symbols) | (set(p) if parameters is not None else set())
+    unknown = [k for k in values if k not in declared]
     if unknown:
         raise _unknown("parameter", unknown[0], sorted(w.symbols))
     missing = sorted(set(w.symbols) - set(p))
