@@ -79,7 +79,11 @@ fn method(name: &str) -> PyResult<Method> {
 }
 
 /// A validated schedule from its breaks and values (`values` empty: all inputs zero).
-fn schedule(model: &CompiledModel, breaks: Vec<f64>, values: Vec<Vec<f64>>) -> PyResult<InputSchedule> {
+fn schedule(
+    model: &CompiledModel,
+    breaks: Vec<f64>,
+    values: Vec<Vec<f64>>,
+) -> PyResult<InputSchedule> {
     if values.is_empty() {
         return Ok(InputSchedule::constant(vec![0.0; model.n_inputs()]));
     }
@@ -104,7 +108,8 @@ impl PyCompiled {
     /// Reads a `sympy-ode/1` document and compiles it.
     #[staticmethod]
     fn from_json(py: Python<'_>, text: &str) -> PyResult<PyCompiled> {
-        let model = sinew::import::parse_model(text).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let model =
+            sinew::import::parse_model(text).map_err(|e| PyValueError::new_err(e.to_string()))?;
         compile(py, model)
     }
 
@@ -215,7 +220,9 @@ impl PyCompiled {
         let model = Arc::clone(&self.model);
         let scenario = Scenario {
             t_span: Some([t0, t1]),
-            t_eval: t_eval.map(|t| t.as_slice().map(<[f64]>::to_vec)).transpose()?,
+            t_eval: t_eval
+                .map(|t| t.as_slice().map(<[f64]>::to_vec))
+                .transpose()?,
             initial_state: Some(x0.as_slice()?.to_vec()),
             parameter_values: Some(p.as_slice()?.to_vec()),
             input_schedule: Some(schedule(&model, breaks, values)?),
@@ -263,7 +270,12 @@ impl PyCompiled {
     }
 
     /// The right-hand side `f(t, y) = M⁻¹F` at parameters `p` and inputs `breaks`/`values`.
-    fn rhs_function(&self, p: Vec<f64>, breaks: Vec<f64>, values: Vec<Vec<f64>>) -> PyResult<PyRhs> {
+    fn rhs_function(
+        &self,
+        p: Vec<f64>,
+        breaks: Vec<f64>,
+        values: Vec<Vec<f64>>,
+    ) -> PyResult<PyRhs> {
         check_len("parameters", &p, self.model.n_parameters())?;
         let schedule = schedule(&self.model, breaks, values)?;
         let m = &self.model;
@@ -380,14 +392,16 @@ impl PyJacobian {
         let n = self.model.n_states();
         let x = state_slice(&y, n)?;
         if self.model.jacobian.is_none() {
-            return Err(SinewError::new_err("the model was compiled without its Jacobian"));
+            return Err(SinewError::new_err(
+                "the model was compiled without its Jacobian",
+            ));
         }
         let mut sys = ModelSystem::new(&self.model, &self.p, self.schedule.clone());
         sys.enter_segment(self.schedule.segment(t), t);
         let mut jac = vec![0.0; n * n];
         sys.jacobian(t, x, &mut jac);
-        let jac = Array2::from_shape_vec((n, n), jac)
-            .map_err(|e| SinewError::new_err(e.to_string()))?;
+        let jac =
+            Array2::from_shape_vec((n, n), jac).map_err(|e| SinewError::new_err(e.to_string()))?;
         Ok(jac.into_pyarray(py))
     }
 }

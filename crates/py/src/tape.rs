@@ -30,16 +30,20 @@ fn node(a: &Arena, i: usize, t: &Bound<'_, PyTuple>, done: &[Expr]) -> PyResult<
     let tag: String = t.get_item(0)?.extract()?;
     let arg = |k: usize| -> PyResult<Expr> {
         let j: usize = t.get_item(k)?.extract()?;
-        done.get(j)
-            .copied()
-            .ok_or_else(|| bad(format!("tape node {i} refers to node {j}, not an earlier one")))
+        done.get(j).copied().ok_or_else(|| {
+            bad(format!(
+                "tape node {i} refers to node {j}, not an earlier one"
+            ))
+        })
     };
     let args = |k: usize| -> PyResult<Vec<Expr>> {
         let js: Vec<usize> = t.get_item(k)?.extract()?;
         js.into_iter()
             .map(|j| {
                 done.get(j).copied().ok_or_else(|| {
-                    bad(format!("tape node {i} refers to node {j}, not an earlier one"))
+                    bad(format!(
+                        "tape node {i} refers to node {j}, not an earlier one"
+                    ))
                 })
             })
             .collect()
@@ -59,7 +63,8 @@ fn node(a: &Arena, i: usize, t: &Bound<'_, PyTuple>, done: &[Expr]) -> PyResult<
         "^" => a.pow(arg(1)?, arg(2)?),
         "u" => {
             let f = name(1)?;
-            let f = unary(&f).ok_or_else(|| bad(format!("tape node {i}: unknown function `{f}`")))?;
+            let f =
+                unary(&f).ok_or_else(|| bad(format!("tape node {i}: unknown function `{f}`")))?;
             a.func(f, arg(2)?)
         }
         "atan2" => a.atan2(arg(1)?, arg(2)?),
@@ -69,7 +74,11 @@ fn node(a: &Arena, i: usize, t: &Bound<'_, PyTuple>, done: &[Expr]) -> PyResult<
                 return Err(bad(format!("tape node {i}: `{tag}` of nothing")));
             };
             rest.iter().fold(first, |acc, &x| {
-                if tag == "min" { a.min(acc, x) } else { a.max(acc, x) }
+                if tag == "min" {
+                    a.min(acc, x)
+                } else {
+                    a.max(acc, x)
+                }
             })
         }
         "H" => a.heaviside(arg(1)?, arg(2)?),
