@@ -199,7 +199,8 @@ impl PyCompiled {
     /// Simulates from `t0` to `t1`; returns `(t, y, outputs, (nfev, njev, nlu, naccept,
     /// nreject), failure, integrate_s)` with `y` of shape `(n_states, n_t)`, `failure` the
     /// message of an integration that stopped early (`t`, `y` then hold what was computed) and
-    /// `integrate_s` the seconds the Rust simulator spent integrating.
+    /// `integrate_s` the seconds the Rust `Simulator` call took (set-up, integration and outputs;
+    /// for a failed run, the integration alone).
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (t0, t1, x0, p, t_eval, breaks, values, method_name, rtol, atol, max_steps))]
     fn simulate<'py>(
@@ -234,7 +235,15 @@ impl PyCompiled {
             atol,
             max_steps,
         };
-        let run = py.detach(move || sinew::Simulator::new(&model).simulate(&scenario, &opts));
+        let run = py.detach(move || {
+            let start = std::time::Instant::now();
+            let run = sinew::Simulator::new(&model).simulate(&scenario, &opts);
+            // the Rust call's own time, workspace set-up and outputs included
+            run.map(|mut traj| {
+                traj.timing.integrate_s = start.elapsed().as_secs_f64();
+                traj
+            })
+        });
         let (traj, failure) = match run {
             Ok(traj) => (traj, None),
             Err(sinew::Error::Integration { message, partial }) => (*partial, Some(message)),

@@ -153,8 +153,8 @@ class Solution:
     Attributes: ``t`` (n_t,), ``y`` (n_states, n_t), ``outputs`` (dict name ->
     (n_t,)), ``state_names``, ``status`` (0 reached the end, -1 failed),
     ``success`` (``status >= 0``), ``message``, ``nfev``, ``njev``, ``nlu``,
-    ``naccept``, ``nreject``, ``integrate_s`` (seconds the Rust integrator
-    took).  ``sol["q1"]`` is a state's or an output's row."""
+    ``naccept``, ``nreject``, ``integrate_s`` (seconds the Rust ``Simulator``
+    call took: set-up, integration and outputs).  ``sol["q1"]`` is a state's or an output's row."""
 
     def __init__(self, t, y, outputs, state_names, stats, failure, integrate_s=0.0):
         self.t, self.y, self.outputs = t, y, dict(outputs)
