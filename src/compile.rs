@@ -639,7 +639,7 @@ impl CompiledModel {
         let (i, v) = g
             .iter()
             .enumerate()
-            .filter(|(_, v)| !(v.abs() <= tol))
+            .filter(|(_, v)| v.abs() > tol || v.is_nan())
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
         let h = self.n_holonomic;
         Some(if i < h {

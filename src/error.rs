@@ -85,4 +85,3 @@ pub enum Error {
         partial: Box<Trajectory>,
     },
 }
-

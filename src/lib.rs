@@ -62,3 +62,8 @@ pub use sinew_jit as jit;
 pub use sinew_ode as ode;
 pub use sinew_sym as sym;
 pub use trajectory::{Timing, Trajectory};
+
+/// The README's example, run as a doc-test so that the front page cannot drift from the API.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

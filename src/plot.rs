@@ -215,7 +215,7 @@ pub fn tick_label(v: f64, step: f64) -> String {
     if v.abs() < step.abs() * 1e-6 {
         return "0".into();
     }
-    if mag >= 1e5 || mag < 1e-3 {
+    if !(1e-3..1e5).contains(&mag) {
         let digits = ((v.abs().log10() - step.abs().log10()).floor().max(0.0) as usize).min(6);
         let s = format!("{v:.digits$e}");
         return s;

@@ -299,6 +299,9 @@ pub struct Scenario {
     pub make_consistent: bool,
 }
 
+/// The initial state and the parameter values of a scenario, in the model's order.
+pub type StateAndParameters<'s> = (Cow<'s, [f64]>, Cow<'s, [f64]>);
+
 /// What a scenario is resolved against: a model's names and defaults.
 #[derive(Debug, Clone, Copy)]
 pub struct Signature<'m> {
@@ -361,7 +364,7 @@ impl Scenario {
     pub fn values<'s>(
         &'s self,
         sig: &Signature<'s>,
-    ) -> Result<(Cow<'s, [f64]>, Cow<'s, [f64]>), ScenarioError> {
+    ) -> Result<StateAndParameters<'s>, ScenarioError> {
         let values = |v: &'s Option<Values>, field, names, defaults: &'s [f64]| match v {
             Some(v) => v.resolve(field, names, defaults),
             None => {

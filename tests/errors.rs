@@ -589,10 +589,66 @@ fn input_schedule_wrong_type() {
 #[test]
 fn nan_token_in_a_scenario() {
     let text = "{\n  \"t_span\": [0, 1],\n  \"initial_state\": [NaN]\n}";
-    let e = sinew::import::parse_scenario(text).err().expect("rejected");
+    let e = sinew::import::parse_scenario(text).expect_err("rejected");
     assert!(
         matches!(&e, ImportError::NonFiniteToken { token, line: 3, column: 21 } if token == "NaN"),
         "{e:?}"
     );
     documented(&e.to_string(), &["NaN", "line 3"]);
+}
+
+#[test]
+fn scenario_unknown_key() {
+    let e = sinew::import::parse_scenario(r#"{"t_span": [0, 1], "input_shedule": {}}"#)
+        .expect_err("rejected");
+    assert!(matches!(e, ImportError::UnknownKey { .. }), "{e:?}");
+    documented(&e.to_string(), &["`input_shedule`", "`input_schedule`"]);
+}
+
+#[test]
+fn scenario_unknown_name() {
+    let c = compiled(&model(&one_state()));
+    let sc = Scenario {
+        parameter_values: Some(sinew::Values::named([("kk", 2.0)])),
+        ..span(1.0)
+    };
+    let e = simulate(&c, &sc, &SimOptions::default()).expect_err("rejected");
+    assert!(
+        matches!(&e, Error::Scenario(ScenarioError::UnknownName { suggestion: Some(s), .. }) if s == "k"),
+        "{e:?}"
+    );
+    documented(&e.to_string(), &["`kk`", "`k`"]);
+}
+
+/// `x = 0` as a holonomic constraint (x dependent, no independent coordinate), started at 0.1.
+#[test]
+fn scenario_inconsistent_state() {
+    let mut v = one_state();
+    v["holonomic"] = json!([X]);
+    v["coordinates"] = json!({"independent": [], "dependent": [0]});
+    v["initial_state"] = json!([0.1]);
+    let c = compiled(&model(&v));
+    let e = simulate(&c, &span(1.0), &SimOptions::default()).expect_err("rejected");
+    assert!(
+        matches!(
+            e,
+            Error::Scenario(ScenarioError::Inconsistent {
+                what: "holonomic",
+                index: 0,
+                ..
+            })
+        ),
+        "{e:?}"
+    );
+    documented(
+        &e.to_string(),
+        &["holonomic constraint 0", "-1e-1", "make_consistent"],
+    );
+    // Asked to, the simulator makes it consistent: x = 0 stays 0 under x' = -k x.
+    let sc = Scenario {
+        make_consistent: true,
+        ..span(1.0)
+    };
+    let traj = simulate(&c, &sc, &SimOptions::default()).expect("made consistent");
+    assert_eq!(traj.x[0], [0.0]);
 }

@@ -9,8 +9,8 @@
 
 use std::process::Command;
 
-use sinew::import::{parse_checks, parse_json, parse_model, parse_scenario};
 use sinew::Values;
+use sinew::import::{parse_checks, parse_json, parse_model, parse_scenario};
 
 const N: usize = 100_000;
 
@@ -103,12 +103,18 @@ fn through_every_file_kind(printer: &str, bits: &[u64], texts: &[String]) {
     check(
         &format!("{printer}: scenario initial_state"),
         bits,
-        sc.initial_state.as_ref().and_then(Values::as_vector).unwrap(),
+        sc.initial_state
+            .as_ref()
+            .and_then(Values::as_vector)
+            .unwrap(),
     );
     check(
         &format!("{printer}: scenario parameter_values"),
         bits,
-        sc.parameter_values.as_ref().and_then(Values::as_vector).unwrap(),
+        sc.parameter_values
+            .as_ref()
+            .and_then(Values::as_vector)
+            .unwrap(),
     );
     check(
         &format!("{printer}: scenario t_eval"),
@@ -170,7 +176,11 @@ fn python_and_rust_printed_floats_read_back_bit_for_bit() {
 fn the_whipple_state_value_reads_back() {
     for text in ["-0.20732335136313607", "-0.2073233513631361"] {
         let sc = parse_scenario(&format!(r#"{{"initial_state": [{text}]}}"#)).unwrap();
-        let x = sc.initial_state.as_ref().and_then(Values::as_vector).unwrap()[0];
+        let x = sc
+            .initial_state
+            .as_ref()
+            .and_then(Values::as_vector)
+            .unwrap()[0];
         assert_eq!(x, text.parse::<f64>().unwrap(), "{text}");
     }
 }

@@ -121,18 +121,18 @@ pub(crate) fn quote_nonfinite(text: &str) -> Option<String> {
 /// bare `NaN`/`Infinity` token comes at or before the syntax error (it is what serde_json choked
 /// on), else [`ImportError::Json`] with its position.
 pub(crate) fn error(text: &str, e: &serde_json::Error) -> ImportError {
-    if e.is_syntax() {
-        if let Some(&(offset, token)) = nonfinite_tokens(text).first() {
-            let before = &text[..offset];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
-            if (line, column) <= (e.line(), e.column()) {
-                return ImportError::NonFiniteToken {
-                    token: token.to_owned(),
-                    line,
-                    column,
-                };
-            }
+    if e.is_syntax()
+        && let Some(&(offset, token)) = nonfinite_tokens(text).first()
+    {
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+        if (line, column) <= (e.line(), e.column()) {
+            return ImportError::NonFiniteToken {
+                token: token.to_owned(),
+                line,
+                column,
+            };
         }
     }
     ImportError::json(e)

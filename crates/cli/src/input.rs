@@ -17,7 +17,17 @@ pub const TUTORIAL: &str = "@tutorial";
 pub fn load(path: &Path) -> Result<(OdeModel, f64), Fail> {
     let start = Instant::now();
     let model = if path == Path::new(TUTORIAL) {
-        sinew::tutorial::arm_lever()?.0
+        // The tutorial's initial guess made consistent, as the tutorial does with `fsolve`.
+        let mut m = sinew::tutorial::arm_lever()?.0;
+        let x0 = sinew::consistent_state(
+            &m,
+            &m.initial_state,
+            &m.parameter_values,
+            sinew::InitOptions::default(),
+        )
+        .map_err(sinew::Error::from)?;
+        m.initial_state = x0;
+        m
     } else {
         load_model(path)?
     };

@@ -26,6 +26,10 @@ pub struct SimulateArgs {
     /// End time (overrides the scenario's t_span end; start 0 if the scenario has none).
     #[arg(long, allow_negative_numbers = true)]
     pub t_end: Option<f64>,
+    /// Make the initial state consistent with the model's constraints before integrating (as
+    /// `sinew init` does); without it, a state that violates them is refused.
+    #[arg(long)]
+    pub consistent: bool,
     #[command(flatten)]
     pub solver: SolverArgs,
     /// Output file, format by extension: .csv, .json, .npy (states, n_states × n_t), .npz (t, y,
@@ -57,6 +61,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Fail> {
     let opts = a.solver.sim_options()?;
     let (model, parse_s) = load(&a.model)?;
     let mut sc = scenario(a.scenario.as_deref())?;
+    sc.make_consistent |= a.consistent;
     sc.validate(&model.signature()).map_err(Error::from)?;
     if let Some(t1) = a.t_end {
         let t0 = sc.t_span.map_or(0.0, |s| s[0]);

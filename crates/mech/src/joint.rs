@@ -94,7 +94,9 @@ pub struct PrismaticJoint;
 
 impl PinJoint {
     /// Starts a pin joint between two rigid bodies with its coordinate and speed, as SymPy's
-    /// positional `PinJoint(name, parent, child, coordinates, speeds)`.
+    /// positional `PinJoint(name, parent, child, coordinates, speeds)`. Named `new` after SymPy's
+    /// constructor, though it returns the builder.
+    #[allow(clippy::new_ret_no_self)]
     pub fn new<'w>(
         name: &str,
         parent: &RigidBody<'w>,

@@ -88,7 +88,7 @@ fn schedule(
         return Ok(InputSchedule::constant(vec![0.0; model.n_inputs()]));
     }
     let s = InputSchedule::piecewise_constant(breaks, values);
-    s.validate(model.n_inputs(), "inputs")
+    s.validate(&model.input_names)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     Ok(s)
 }
@@ -224,8 +224,8 @@ impl PyCompiled {
             t_eval: t_eval
                 .map(|t| t.as_slice().map(<[f64]>::to_vec))
                 .transpose()?,
-            initial_state: Some(x0.as_slice()?.to_vec()),
-            parameter_values: Some(p.as_slice()?.to_vec()),
+            initial_state: Some(x0.as_slice()?.to_vec().into()),
+            parameter_values: Some(p.as_slice()?.to_vec().into()),
             input_schedule: Some(schedule(&model, breaks, values)?),
             ..Default::default()
         };
@@ -234,6 +234,7 @@ impl PyCompiled {
             rtol,
             atol,
             max_steps,
+            ..SimOptions::default()
         };
         let run = py.detach(move || {
             let start = std::time::Instant::now();
@@ -246,7 +247,10 @@ impl PyCompiled {
         });
         let (traj, failure) = match run {
             Ok(traj) => (traj, None),
-            Err(sinew::Error::Integration { message, partial }) => (*partial, Some(message)),
+            Err(sinew::Error::Integration { partial, .. }) => {
+                let message = partial.failure.clone().unwrap_or_default();
+                (*partial, Some(message))
+            }
             Err(e) => return Err(py_err(e)),
         };
         let n = self.model.n_states();
