@@ -216,7 +216,9 @@ pub fn tick_label(v: f64, step: f64) -> String {
         return "0".into();
     }
     if !(1e-3..1e5).contains(&mag) {
-        let digits = ((v.abs().log10() - step.abs().log10()).floor().max(0.0) as usize).min(6);
+        // Mantissa digits down to the step's leading digit: 1.5e-6 with a step of 5e-7 needs one.
+        let digits =
+            ((v.abs().log10().floor() - step.abs().log10().floor()).max(0.0) as usize).min(6);
         let s = format!("{v:.digits$e}");
         return s;
     }

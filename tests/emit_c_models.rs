@@ -270,7 +270,10 @@ fn emitted_c_compiles_and_agrees_with_the_jit() {
                             // The paired kernel: each paired call within 2 ulp, propagated
                             // through the rest of the expression; bounded here relative to
                             // the value's magnitude or, for values from cancellation, to 1.
-                            let tol = 1e-12 * c.abs().max(1.0);
+                            // 1e-11: the two-link arm's forcing sums terms that cancel to a
+                            // few thousandths of their size (measured 2.8e-12 relative at
+                            // f[2]), so a 2-ulp difference per call grows by that factor.
+                            let tol = 1e-11 * c.abs().max(1.0);
                             assert!(
                                 same(c, h) || (c - h).abs() <= tol,
                                 "C {c:e} vs paired JIT {h:e} (tolerance {tol:e}): {}",

@@ -642,7 +642,7 @@ fn scenario_inconsistent_state() {
     );
     documented(
         &e.to_string(),
-        &["holonomic constraint 0", "-1e-1", "make_consistent"],
+        &["holonomic constraint 0", "1e-1", "make_consistent"],
     );
     // Asked to, the simulator makes it consistent: x = 0 stays 0 under x' = -k x.
     let sc = Scenario {

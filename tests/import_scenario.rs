@@ -191,15 +191,19 @@ fn scenarios_are_checked_against_the_model() {
         e.to_string(),
         "parameter_values: the model has no parameter named `F_M_max_bicep` (did you mean `F_M_max_biceps`?)"
     );
-    assert!(
-        matches!(
-            err(r#"{"t_span": [0, 1], "initial_state": {"q1": 0.1, "q1": 0.2}}"#),
-            ScenarioError::DuplicateName { .. }
-        ) || matches!(
-            parse_scenario(r#"{"initial_state": {"q1": 0.1, "q1": 0.2}}"#),
-            Err(ImportError::Json { .. })
-        )
-    );
+    // A name given twice: the file reader refuses the duplicate key, the type the duplicate pair.
+    assert!(matches!(
+        parse_scenario(r#"{"initial_state": {"q1": 0.1, "q1": 0.2}}"#),
+        Err(ImportError::Json { .. })
+    ));
+    let twice = Scenario {
+        initial_state: Some(Values::named([("q1", 0.1), ("q1", 0.2)])),
+        ..Scenario::span(0.0, 1.0)
+    };
+    assert!(matches!(
+        twice.validate(&sig),
+        Err(ScenarioError::DuplicateName { .. })
+    ));
     assert!(matches!(
         err(
             r#"{"t_span": [0, 1], "input_schedule": {"type": "piecewise_constant", "breaks": [], "values": [[0]]}}"#

@@ -202,8 +202,23 @@ pub struct ReferenceRun {
     pub outputs: Option<OrderedMap<Vec<f64>>>,
 }
 
+/// A checks-file run: the scenario's keys and the reference's, any other key ignored.
 #[derive(Deserialize)]
-struct RawReference {
+struct RawRun {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    t_span: Option<[f64; 2]>,
+    #[serde(default)]
+    t_eval: Option<Vec<f64>>,
+    #[serde(default)]
+    initial_state: Option<RawValues>,
+    #[serde(default)]
+    parameter_values: Option<RawValues>,
+    #[serde(default)]
+    input_schedule: Option<RawSchedule>,
+    #[serde(default)]
+    make_consistent: bool,
     #[serde(default)]
     integrator: Option<serde_json::Value>,
     #[serde(default)]
@@ -216,18 +231,16 @@ struct RawReference {
 
 impl<'de> Deserialize<'de> for ReferenceRun {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let mut v = serde_json::Map::<String, serde_json::Value>::deserialize(d)?;
-        let mut sc = serde_json::Map::new();
-        for key in SCENARIO_KEYS {
-            if let Some(x) = v.remove(key) {
-                sc.insert(key.to_owned(), x);
-            }
-        }
-        let scenario: RawScenario =
-            serde_json::from_value(serde_json::Value::Object(sc)).map_err(D::Error::custom)?;
-        let r: RawReference =
-            serde_json::from_value(serde_json::Value::Object(v)).map_err(D::Error::custom)?;
+        let r = RawRun::deserialize(d)?;
+        let scenario = RawScenario {
+            name: r.name,
+            t_span: r.t_span,
+            t_eval: r.t_eval,
+            initial_state: r.initial_state,
+            parameter_values: r.parameter_values,
+            input_schedule: r.input_schedule,
+            make_consistent: r.make_consistent,
+        };
         Ok(ReferenceRun {
             scenario: scenario.into(),
             integrator: r.integrator,

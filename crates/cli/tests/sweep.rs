@@ -196,11 +196,14 @@ fn an_inconsistent_initial_state_is_exit_2_unless_made_consistent() {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(
-        err.trim_end().lines().count(),
+        err.trim_end()
+            .lines()
+            .filter(|l| l.starts_with("sinew:"))
+            .count(),
         1,
         "fails before any run: {err}"
     );
-    let msg = err.trim_end().strip_prefix("sinew: ").unwrap();
+    let msg = err.lines().find_map(|l| l.strip_prefix("sinew: ")).unwrap();
     assert!(
         msg.starts_with("initial state of run 0 violates holonomic constraint")
             && msg.contains("residual")
@@ -272,7 +275,7 @@ fn merge_reports_every_missing_run_and_runs_reruns_them() {
     ]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    let msg = err.trim_end().strip_prefix("sinew: ").unwrap();
+    let msg = err.lines().find_map(|l| l.strip_prefix("sinew: ")).unwrap();
     assert_eq!(msg, "merge: 3 of 10 runs missing: 1, 4, 7");
     documented(msg);
     let (o, missing) = sweep_file("missing", &spec, &["--runs", "1,4,7"]);
