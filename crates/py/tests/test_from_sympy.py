@@ -2,6 +2,7 @@
 System and LagrangesMethod models against the same mechanics written with
 KanesMethod and against SciPy on SymPy's own lambdified right-hand side, and
 the errors for what it cannot take."""
+import pathlib
 import json
 import pickle
 
@@ -11,7 +12,8 @@ import sympy as sm
 import sympy.physics.mechanics as me
 
 import sinew
-from conftest import DATA
+# The repository's reference data (tests/data), as conftest.py finds it.
+DATA = pathlib.Path(__file__).resolve().parents[3] / "tests" / "data"
 
 
 def pulse():

@@ -2,6 +2,7 @@
 `simulate`, `rhs_function`, `jacobian_function` and pickling, checked against
 the Rust CLI (bit for bit: the same kernels and integrator run) and against
 the SymPy reference values of tests/data/arm_lever_checks.json."""
+import pathlib
 import json
 import pickle
 import threading
@@ -10,7 +11,8 @@ import numpy as np
 import pytest
 
 import sinew
-from conftest import DATA
+# The repository's reference data (tests/data), as conftest.py finds it.
+DATA = pathlib.Path(__file__).resolve().parents[3] / "tests" / "data"
 
 
 def scenario(checks, name):
