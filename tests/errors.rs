@@ -3,6 +3,8 @@
 //! names the offending item, and that the message appears verbatim in the table, so the table shows
 //! what is actually printed. (The command-line-only rows are tested in `crates/cli/tests/cli.rs`.)
 
+mod common;
+use common::documented;
 use serde_json::{Value, json};
 use sinew::import::{ImportError, MAX_DEPTH, parse_model};
 use sinew::ode::Method;
@@ -83,22 +85,6 @@ fn integration_failure(m: &OdeModel, sc: &Scenario, opts: &SimOptions) -> (Strin
         Err(e) => panic!("expected an integration failure, got {e}"),
         Ok(_) => panic!("the integration succeeded"),
     }
-}
-
-/// Asserts that `message` mentions every `names` and appears verbatim in `docs/errors.md`.
-fn documented(message: &str, names: &[&str]) {
-    for n in names {
-        assert!(
-            message.contains(n),
-            "message `{message}` does not name `{n}`"
-        );
-    }
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/errors.md"))
-        .expect("docs/errors.md");
-    assert!(
-        doc.contains(message),
-        "docs/errors.md does not show the message as printed:\n{message}"
-    );
 }
 
 #[test]

@@ -2,24 +2,11 @@
 //! offending item and is shown verbatim in `docs/errors.md` (section "Assembling a model with
 //! `System`").
 
+mod common;
+use common::documented;
 use sinew::OdeModel;
 use sinew_mech::{Actuator, EomMethod, Load, Particle, RigidBody, System, World};
 use sinew_sym::Expr;
-
-fn documented(message: &str, names: &[&str]) {
-    for n in names {
-        assert!(
-            message.contains(n),
-            "message `{message}` does not name `{n}`"
-        );
-    }
-    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/errors.md"))
-        .expect("docs/errors.md");
-    assert!(
-        doc.contains(message),
-        "docs/errors.md does not show the message as printed:\n{message}"
-    );
-}
 
 /// A pendulum: bob of mass `m` on a rod of length `l` about `O`, gravity `g`.
 fn pendulum(w: &World) -> System<'_> {
